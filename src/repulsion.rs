@@ -397,6 +397,37 @@ mod tests {
     use super::*;
     use crate::kernel::LinearKernel;
 
+    fn bits(f: &[Vector]) -> Vec<[u32; 3]> {
+        f.iter().map(|v| v.to_array().map(f32::to_bits)).collect()
+    }
+
+    /// The forces of all pairs, after checking that the grid (and, with `parallel`, both
+    /// searches on threads) gives the same pair count and the same bits. Returns the forces,
+    /// the pair count and the grid's scratch (to see which cells it used).
+    fn all_pairs_checked_against_grid(
+        pts: &[Vector],
+        kernel: &LinearKernel,
+    ) -> (Vec<Vector>, usize, RepulsionScratch) {
+        let mut a = vec![Vector::ZERO; pts.len()];
+        let mut b = vec![Vector::ZERO; pts.len()];
+        let mut s = RepulsionScratch::default();
+        let pa = accumulate(pts, kernel, NeighbourSearch::AllPairs, 1e-6, &mut a, &mut s);
+        let pb = accumulate(pts, kernel, NeighbourSearch::Grid, 1e-6, &mut b, &mut s);
+        assert_eq!(pa, pb);
+        assert_eq!(bits(&a), bits(&b));
+        #[cfg(feature = "parallel")]
+        {
+            let mut t = RepulsionScratch::default();
+            for search in [NeighbourSearch::AllPairs, NeighbourSearch::Grid] {
+                let mut c = vec![Vector::ZERO; pts.len()];
+                let pc = accumulate_parallel(pts, kernel, search, 1e-6, &mut c, &mut t);
+                assert_eq!(pc, pa);
+                assert_eq!(bits(&a), bits(&c));
+            }
+        }
+        (a, pa, s)
+    }
+
     #[test]
     fn grid_forces_are_bitwise_all_pairs_forces() {
         // A jittered lattice with a few coincident points.
@@ -414,36 +445,8 @@ mod tests {
             d_min: 0.05,
             d_zero: 0.17,
         };
-        let mut a = vec![Vector::ZERO; pts.len()];
-        let mut b = vec![Vector::ZERO; pts.len()];
-        let mut s = RepulsionScratch::default();
-        let pa = accumulate(
-            &pts,
-            &kernel,
-            NeighbourSearch::AllPairs,
-            1e-6,
-            &mut a,
-            &mut s,
-        );
-        let pb = accumulate(&pts, &kernel, NeighbourSearch::Grid, 1e-6, &mut b, &mut s);
-        assert_eq!(pa, pb);
-        assert!(pa > 400);
-        for (x, y) in a.iter().zip(&b) {
-            assert_eq!(
-                x.to_array().map(f32::to_bits),
-                y.to_array().map(f32::to_bits)
-            );
-        }
-        #[cfg(feature = "parallel")]
-        for search in [NeighbourSearch::AllPairs, NeighbourSearch::Grid] {
-            let mut c = vec![Vector::ZERO; pts.len()];
-            let pc = accumulate_parallel(&pts, &kernel, search, 1e-6, &mut c, &mut s);
-            assert_eq!(pc, pa);
-            assert!(a
-                .iter()
-                .zip(&c)
-                .all(|(x, y)| x.to_array().map(f32::to_bits) == y.to_array().map(f32::to_bits)));
-        }
+        let (a, pairs, _) = all_pairs_checked_against_grid(&pts, &kernel);
+        assert!(pairs > 400);
         // Coincident points are pushed apart, never NaN; forces sum to zero (Newton's third law).
         assert!(a[5].length() > 0.0 && a.iter().all(|f| f.is_finite()));
         let total: Vector = a.iter().copied().sum();
@@ -467,24 +470,8 @@ mod tests {
             d_min: 0.04,
             d_zero: 0.15,
         };
-        let mut a = vec![Vector::ZERO; pts.len()];
-        let mut b = vec![Vector::ZERO; pts.len()];
-        let mut s = RepulsionScratch::default();
-        let pa = accumulate(
-            &pts,
-            &kernel,
-            NeighbourSearch::AllPairs,
-            1e-6,
-            &mut a,
-            &mut s,
-        );
-        let pb = accumulate(&pts, &kernel, NeighbourSearch::Grid, 1e-6, &mut b, &mut s);
+        let (_, pairs, s) = all_pairs_checked_against_grid(&pts, &kernel);
         assert_eq!(s.width, 0, "the dense grid was used");
-        assert_eq!(pa, pb);
-        assert!(pa > 300);
-        assert!(a
-            .iter()
-            .zip(&b)
-            .all(|(x, y)| x.to_array().map(f32::to_bits) == y.to_array().map(f32::to_bits)));
+        assert!(pairs > 300);
     }
 }
