@@ -35,10 +35,15 @@ impl Default for GroundFilter {
 }
 
 /// Steps a rapier [`PhysicsWorld`] with the blobs of a [`BlobSet`].
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct FluidPipeline {
     /// Which colliders are ground.
     pub ground: GroundFilter,
+    /// Each sliding blob's ground rays are answered on the colliders around it
+    /// ([`QuerySurface::focus`]; the default, `true`), or all through rapier's query pipeline
+    /// (`false`). Both give the same hits, to the bit; the pipeline's way costs 2-4 times as
+    /// much per ray, and is kept to check that.
+    pub focus_ground: bool,
     frf: FrfPipeline,
     time: f64,
     revision: u64,
@@ -48,6 +53,24 @@ pub struct FluidPipeline {
     others_velocity: Vec<Vector>,
     applied: Vec<(RigidBodyHandle, Vector, Vector)>,
     last_frf_us: f64,
+}
+
+impl Default for FluidPipeline {
+    fn default() -> Self {
+        Self {
+            ground: GroundFilter::default(),
+            focus_ground: true,
+            frf: FrfPipeline::default(),
+            time: 0.0,
+            revision: 0,
+            collider_count: 0,
+            prop_forces: Vec::new(),
+            others: Vec::new(),
+            others_velocity: Vec::new(),
+            applied: Vec::new(),
+            last_frf_us: 0.0,
+        }
+    }
 }
 
 fn is_blob(blob_colliders: &[ColliderHandle], h: ColliderHandle) -> bool {
@@ -270,7 +293,7 @@ impl FluidPipeline {
         dt: Real,
     ) -> Vec<(ColliderHandle, Vector, Vector)> {
         let not_blob = |h: ColliderHandle, _: &Collider| !is_blob(blob_colliders, h);
-        let surface = self.surface(world, &not_blob, true);
+        let mut surface = self.surface(world, &not_blob, true);
         let gravity = world.gravity;
         // Each sliding blob's box and points, before any moves.
         type Snapshot = ((Vector, Vector), Vec<Vector>, Vec<Vector>);
@@ -304,6 +327,9 @@ impl FluidPipeline {
                         self.others_velocity.extend_from_slice(vels);
                     }
                 }
+            }
+            if self.focus_ground {
+                surface.focus_on(blob, gravity, dt);
             }
             self.frf.step_among(
                 blob,

@@ -1,9 +1,17 @@
 //! The sliding surface through rapier's query pipeline: the ground is whatever the filter lets
 //! through (a HeightField, a TriMesh, the top of a prop), and the scene's other solids are
 //! obstacles.
+//!
+//! A ray through the pipeline costs about 100 ns, most of it the pipeline's own traversal,
+//! filtering and dispatch rather than the shape. A surface focused on a region (the box a blob's
+//! rays stay in over a step, [`QuerySurface::focus`]) finds the ground colliders there once;
+//! a ray that can meet only one of them is cast on that collider's shape directly, in its own
+//! frame, by the same arithmetic the pipeline would run on it: the same hit, to the bit.
 
-use crate::math::{Real, Vector, UP};
+use crate::math::{Pose, Real, Rotation, Vector, UP};
 use crate::surface::{ObstacleHit, SlidingSurface, SurfaceHit, DOWN_RAY};
+use rapier3d::parry::bounding_volume::{Aabb, BoundingVolume};
+use rapier3d::parry::shape::Shape;
 use rapier3d::prelude::{ColliderHandle, QueryPipeline, Ray};
 
 /// How high above the ground a point looks for obstacles, m: below it, the ground's own bumps
@@ -15,7 +23,48 @@ pub struct QuerySurface<'a> {
     ground: QueryPipeline<'a>,
     obstacles: Option<QueryPipeline<'a>>,
     revision: u64,
+    /// The region the surface is focused on, and the ground colliders there.
+    region: Option<Region<'a>>,
 }
+
+/// A box and the ground colliders whose broad-phase boxes meet it.
+struct Region<'a> {
+    lo: Vector,
+    hi: Vector,
+    grounds: Vec<Ground<'a>>,
+}
+
+/// One ground collider as the pipeline's ray cast sees it.
+struct Ground<'a> {
+    /// Its box in the pipeline's BVH (which the pipeline's ray must enter to reach it).
+    leaf: Aabb,
+    pose: Pose,
+    /// The pose's inverse rotation, and [`DOWN_RAY`] in the shape's frame, as parry's
+    /// `Ray::inverse_transform_by` computes them (so with the same bits).
+    inverse: Rotation,
+    local_down: Vector,
+    /// `1 / local_down` by component, the divisions parry's box cast makes each time.
+    local_inv: Vector,
+    /// The pose has no rotation: the ray only needs moving (the same bits as rotating it by
+    /// the identity).
+    unrotated: bool,
+    shape: Local<'a>,
+}
+
+/// A ground shape, with the cuboid (a game's flat ground) cast by hand.
+enum Local<'a> {
+    Cuboid(Vector),
+    Other(&'a dyn Shape),
+}
+
+/// Regions with more ground colliders than this are not focused: testing each ray against
+/// every one of them would cost what the pipeline's traversal does.
+const MAX_REGION_GROUNDS: usize = 16;
+
+/// Slack on a ray's box when choosing the colliders it can meet, m: a collider's box that
+/// rounding alone keeps apart from the ray's still counts, so the choice never drops one the
+/// pipeline would reach.
+const RAY_BOX_SLACK: Real = 1e-3;
 
 impl<'a> QuerySurface<'a> {
     /// The ground and (optionally) the obstacles as rapier query pipelines, each already
@@ -30,7 +79,265 @@ impl<'a> QuerySurface<'a> {
             ground,
             obstacles,
             revision,
+            region: None,
         }
+    }
+
+    /// Focuses the ground queries on the box `lo`..`hi` (world space, m): the ground colliders
+    /// whose broad-phase boxes meet it are found now, once, and a later downward ray that
+    /// lies inside the box and can meet only one of them is cast on it directly. Rays outside
+    /// the box, or that could meet several colliders, go through the pipeline as before; either
+    /// way the hit is the pipeline's. A box with more than a few ground colliders in it is not
+    /// focused. Focusing again replaces the region.
+    pub fn focus(&mut self, lo: Vector, hi: Vector) {
+        let mut grounds = self.region.take().map_or_else(Vec::new, |r| r.grounds);
+        grounds.clear();
+        let valid = crate::math::is_finite(lo) && crate::math::is_finite(hi) && lo.cmple(hi).all();
+        if !valid {
+            return;
+        }
+        // The pipeline's own `intersect_aabb_conservative`, by hand: its colliders borrow
+        // from the query, these from the scene.
+        let (q, region) = (self.ground, Aabb::new(lo, hi));
+        for leaf in q.bvh.leaves(|node| node.aabb().intersects(&region)) {
+            let Some((co, h)) = q.colliders.get_unknown_gen(leaf) else {
+                continue;
+            };
+            if !q.filter.test(q.bodies, h, co) {
+                continue;
+            }
+            if grounds.len() == MAX_REGION_GROUNDS {
+                return;
+            }
+            let Some(node) = q.bvh.leaf_node(leaf) else {
+                // A leaf without its box: not known what the pipeline's ray sees of it.
+                return;
+            };
+            let shape = match co.shape().as_cuboid() {
+                Some(c) => Local::Cuboid(c.half_extents),
+                None => Local::Other(co.shape()),
+            };
+            let pose = *co.position();
+            let inverse = pose.rotation.inverse();
+            grounds.push(Ground {
+                leaf: node.aabb(),
+                pose,
+                inverse,
+                local_down: inverse * DOWN_RAY,
+                local_inv: Vector::ONE / (inverse * DOWN_RAY),
+                unrotated: pose.rotation == Rotation::IDENTITY,
+                shape,
+            });
+        }
+        self.region = Some(Region { lo, hi, grounds });
+    }
+
+    /// How many ground colliders the focused region holds (`None`: not focused, every ray
+    /// goes through the pipeline).
+    pub fn focused_grounds(&self) -> Option<usize> {
+        self.region.as_ref().map(|r| r.grounds.len())
+    }
+
+    /// Focuses on the box that `blob`'s rays stay in over a step of `dt` seconds under
+    /// `gravity` (m/s^2): its points and surface with the sampling ring around them, the probe
+    /// above and below, and the farthest a point can move in the step, with room to spare.
+    pub(crate) fn focus_on(&mut self, blob: &crate::Blob, gravity: Vector, dt: Real) {
+        let p = blob.params();
+        let (lo, hi) = blob.bounds();
+        let fastest = blob
+            .velocities()
+            .iter()
+            .map(|v| v.length())
+            .fold(0.0, Real::max);
+        // Room for a point's move (and a fall from rest) with margin: a ray that still leaves
+        // the box only takes the pipeline's way.
+        let travel = 2.0 * (fastest + gravity.length() * dt) * dt + 0.25;
+        let side = p.sample_radius.abs() + travel;
+        let lo = lo - Vector::new(side, p.probe_down.abs() + travel, side);
+        let hi = hi + Vector::new(side, p.probe_up.abs() + travel, side);
+        self.focus(lo, hi);
+    }
+
+    /// The downward ray's hit as the pipeline gives it: time of impact and world normal (not
+    /// yet normalized or turned up).
+    fn ground_ray(&self, origin: Vector, max_dist: Real) -> Option<(Real, Vector)> {
+        let ray = Ray::new(origin, DOWN_RAY);
+        if let Some(region) = &self.region {
+            let end = origin + DOWN_RAY * max_dist;
+            let slack = Vector::splat(RAY_BOX_SLACK);
+            let (lo, hi) = (origin.min(end) - slack, origin.max(end) + slack);
+            if max_dist.is_finite() && lo.cmpge(region.lo).all() && hi.cmple(region.hi).all() {
+                // Every collider this ray can meet has a box meeting the ray's, inside the
+                // region: it is one of the region's.
+                let ray_box = Aabb::new(lo, hi);
+                let mut near = region
+                    .grounds
+                    .iter()
+                    .filter(|g| g.leaf.intersects(&ray_box));
+                match (near.next(), near.next()) {
+                    (None, _) => return None,
+                    (Some(g), None) => return g.cast(&ray, max_dist),
+                    _ => {}
+                }
+            }
+        }
+        let (_, hit) = self.ground.cast_ray_and_get_normal(&ray, max_dist, true)?;
+        Some((hit.time_of_impact, hit.normal))
+    }
+}
+
+impl Ground<'_> {
+    /// What the pipeline's ray cast gives when this is the only collider the ray can meet:
+    /// its BVH traversal reaches the collider only if the ray enters the collider's box before
+    /// `max_dist`; then parry's posed cast (the ray into the shape's frame, the local cast,
+    /// the normal back out) keeps a hit strictly before `max_dist`.
+    fn cast(&self, ray: &Ray, max_dist: Real) -> Option<(Real, Vector)> {
+        if !enters_before(&self.leaf, ray.origin, max_dist) {
+            return None;
+        }
+        let (toi, normal) = match self.shape {
+            Local::Cuboid(half) if self.unrotated => {
+                // Rotating by the identity changes at most the sign of a zero coordinate,
+                // which the cuboid cast only ever subtracts or compares; its normal comes back
+                // unchanged too.
+                let o = ray.origin - self.pose.translation;
+                return cuboid_ray(half, o, self.local_down, self.local_inv, max_dist)
+                    .filter(|h| h.0 < max_dist);
+            }
+            Local::Cuboid(half) => {
+                let o = self.inverse * (ray.origin - self.pose.translation);
+                cuboid_ray(half, o, self.local_down, self.local_inv, max_dist)?
+            }
+            Local::Other(shape) => {
+                let local = Ray::new(
+                    self.inverse * (ray.origin - self.pose.translation),
+                    self.local_down,
+                );
+                let hit = shape.cast_local_ray_and_get_normal(&local, max_dist, true)?;
+                (hit.time_of_impact, hit.normal)
+            }
+        };
+        (toi < max_dist).then(|| (toi, self.pose.rotation * normal))
+    }
+}
+
+/// `1 / DOWN_RAY` by component.
+const INV_DOWN: Vector = Vector::new(1.0 / DOWN_RAY.x, 1.0 / DOWN_RAY.y, 1.0 / DOWN_RAY.z);
+
+/// Whether the pipeline's BVH lets the downward ray from `origin` reach a leaf with box
+/// `aabb`: parry 0.31's solid `Aabb::cast_local_ray` (the test its traversal makes), step for
+/// step (its divisions made once, in `INV_DOWN`), with its time of entry strictly before
+/// `max_dist`.
+#[inline]
+fn enters_before(aabb: &Aabb, origin: Vector, max_dist: Real) -> bool {
+    let (o, mins, maxs) = (
+        origin.to_array(),
+        aabb.mins.to_array(),
+        aabb.maxs.to_array(),
+    );
+    let (d, inv) = (DOWN_RAY.to_array(), INV_DOWN.to_array());
+    let (mut tmin, mut tmax): (Real, Real) = (0.0, max_dist);
+    for i in 0..3 {
+        if d[i] == 0.0 {
+            if o[i] < mins[i] || o[i] > maxs[i] {
+                return false;
+            }
+        } else {
+            let mut near = (mins[i] - o[i]) * inv[i];
+            let mut far = (maxs[i] - o[i]) * inv[i];
+            if near > far {
+                std::mem::swap(&mut near, &mut far);
+            }
+            tmin = tmin.max(near);
+            tmax = tmax.min(far);
+            if tmin > tmax {
+                return false;
+            }
+        }
+    }
+    tmin < max_dist
+}
+
+/// parry 0.31's solid ray cast on the box `-half`..`half` with its normal
+/// (`Aabb::cast_local_ray_and_get_normal`: `clip_aabb_line`, then the solid case), step for
+/// step so that it gives the same bits, inlined (`inv` is `1 / dir`, made once). A ray
+/// starting inside has time 0 and a zero normal.
+fn cuboid_ray(
+    half: Vector,
+    o: Vector,
+    dir: Vector,
+    inv: Vector,
+    max_dist: Real,
+) -> Option<(Real, Vector)> {
+    let inside = || o.cmpge(-half).all() && o.cmple(half).all();
+    let (maxs, o, dir, inv) = (
+        half.to_array(),
+        o.to_array(),
+        dir.to_array(),
+        inv.to_array(),
+    );
+    let mins = maxs.map(|h| -h);
+    let mut tmax = Real::MAX;
+    let mut tmin = -tmax;
+    // The sides as parry numbers them: axis + 1, negative when the slab was flipped.
+    let (mut near_side, mut far_side) = (0isize, 0isize);
+    let (mut near_diag, mut far_diag) = (false, false);
+    for i in 0..3 {
+        if dir[i] == 0.0 {
+            if o[i] < mins[i] || o[i] > maxs[i] {
+                return None;
+            }
+        } else {
+            let mut near = (mins[i] - o[i]) * inv[i];
+            let mut far = (maxs[i] - o[i]) * inv[i];
+            let flip = near > far;
+            if flip {
+                std::mem::swap(&mut near, &mut far);
+            }
+            let side = i as isize + 1;
+            if near > tmin {
+                tmin = near;
+                near_side = if flip { -side } else { side };
+                near_diag = false;
+            } else if near == tmin {
+                near_diag = true;
+            }
+            if far < tmax {
+                tmax = far;
+                far_side = if flip { side } else { -side };
+                far_diag = false;
+            } else if far == tmax {
+                far_diag = true;
+            }
+            if tmax < 0.0 || tmin > tmax {
+                return None;
+            }
+        }
+    }
+    let near = if near_diag {
+        (tmin, -Vector::from_array(dir).normalize())
+    } else if near_side == 0 {
+        // A zero or NaN direction: a hit only from inside.
+        return inside().then_some((0.0, Vector::ZERO));
+    } else {
+        let mut normal = Vector::ZERO;
+        if near_side < 0 {
+            normal[(-near_side - 1) as usize] = 1.0;
+        } else {
+            normal[(near_side - 1) as usize] = -1.0;
+        }
+        (tmin, normal)
+    };
+    if !far_diag && far_side == 0 {
+        return inside().then_some((0.0, Vector::ZERO));
+    }
+    // Solid: a ray starting inside hits at once.
+    if near.0 < 0.0 {
+        Some((0.0, Vector::ZERO))
+    } else if near.0 <= max_dist {
+        Some(near)
+    } else {
+        None
     }
 }
 
@@ -46,16 +353,17 @@ pub(crate) fn collider_of(id: u64) -> ColliderHandle {
 
 impl SlidingSurface for QuerySurface<'_> {
     fn cast_down(&self, origin: Vector, max_dist: Real) -> Option<SurfaceHit> {
-        let ray = Ray::new(origin, DOWN_RAY);
-        let (_, hit) = self.ground.cast_ray_and_get_normal(&ray, max_dist, true)?;
+        let (toi, normal) = self.ground_ray(origin, max_dist)?;
         // The hit's height under the origin itself: the ray's tilt would otherwise shift every
         // re-projected point by 1 um per metre of ray, a creep that never stops.
-        let point = Vector::new(
-            origin.x,
-            origin.y + DOWN_RAY.y * hit.time_of_impact,
-            origin.z,
-        );
-        let mut normal = hit.normal.normalize_or_zero();
+        let point = Vector::new(origin.x, origin.y + DOWN_RAY.y * toi, origin.z);
+        // An exactly vertical unit normal (flat ground) is its own normalization, to the bit.
+        let unit_up = normal.x == 0.0 && normal.z == 0.0 && normal.y == 1.0;
+        let mut normal = if unit_up {
+            normal
+        } else {
+            normal.normalize_or_zero()
+        };
         if normal == Vector::ZERO || !crate::math::is_finite(normal) {
             normal = UP;
         } else if normal.dot(DOWN_RAY) > 0.0 {

@@ -2,6 +2,7 @@
 
 mod common;
 mod flight;
+mod focus;
 mod lifecycle;
 mod props;
 mod sliding;
