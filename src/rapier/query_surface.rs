@@ -48,6 +48,10 @@ struct Ground<'a> {
     /// The pose has no rotation: the ray only needs moving (the same bits as rotating it by
     /// the identity).
     unrotated: bool,
+    /// The leaf's box holds the shape's own box with [`ENTRY_GUARD`] to spare (rapier
+    /// loosens it by the contact skin and half the prediction distance), so any hit on the
+    /// shape is inside the leaf's box.
+    covered: bool,
     shape: Local<'a>,
 }
 
@@ -119,8 +123,14 @@ impl<'a> QuerySurface<'a> {
             };
             let pose = *co.position();
             let inverse = pose.rotation.inverse();
+            let (leaf, own) = (node.aabb(), co.compute_aabb());
+            let scale = leaf.mins.abs().max(leaf.maxs.abs()).max_element();
+            let margin = Vector::splat(ENTRY_GUARD + ENTRY_GUARD * scale);
+            let covered = (leaf.mins + margin).cmple(own.mins).all()
+                && (leaf.maxs - margin).cmpge(own.maxs).all();
             grounds.push(Ground {
-                leaf: node.aabb(),
+                leaf,
+                covered,
                 pose,
                 inverse,
                 local_down: inverse * DOWN_RAY,
@@ -169,6 +179,9 @@ impl<'a> QuerySurface<'a> {
             if max_dist.is_finite() && lo.cmpge(region.lo).all() && hi.cmple(region.hi).all() {
                 // Every collider this ray can meet has a box meeting the ray's, inside the
                 // region: it is one of the region's.
+                if let [only] = region.grounds.as_slice() {
+                    return only.cast(&ray, max_dist);
+                }
                 let ray_box = Aabb::new(lo, hi);
                 let mut near = region
                     .grounds
@@ -192,17 +205,13 @@ impl Ground<'_> {
     /// `max_dist`; then parry's posed cast (the ray into the shape's frame, the local cast,
     /// the normal back out) keeps a hit strictly before `max_dist`.
     fn cast(&self, ray: &Ray, max_dist: Real) -> Option<(Real, Vector)> {
-        if !enters_before(&self.leaf, ray.origin, max_dist) {
-            return None;
-        }
         let (toi, normal) = match self.shape {
             Local::Cuboid(half) if self.unrotated => {
                 // Rotating by the identity changes at most the sign of a zero coordinate,
                 // which the cuboid cast only ever subtracts or compares; its normal comes back
                 // unchanged too.
                 let o = ray.origin - self.pose.translation;
-                return cuboid_ray(half, o, self.local_down, self.local_inv, max_dist)
-                    .filter(|h| h.0 < max_dist);
+                cuboid_ray(half, o, self.local_down, self.local_inv, max_dist)?
             }
             Local::Cuboid(half) => {
                 let o = self.inverse * (ray.origin - self.pose.translation);
@@ -217,9 +226,31 @@ impl Ground<'_> {
                 (hit.time_of_impact, hit.normal)
             }
         };
-        (toi < max_dist).then(|| (toi, self.pose.rotation * normal))
+        if !(toi < max_dist) {
+            return None;
+        }
+        // The traversal's test, which a hit inside the leaf's box, well before the end of the
+        // ray, passes anyway: the ray entered the box no later than it met the shape in it.
+        let surely_entered =
+            self.covered && toi < max_dist - (ENTRY_GUARD + ENTRY_GUARD * max_dist);
+        if !surely_entered && !enters_before(&self.leaf, ray.origin, max_dist) {
+            return None;
+        }
+        // The unrotated cuboid's normal is an axis, zero or a unit vector with no zero in
+        // it: rotating it by the identity gives back the same bits. Other shapes' normals may
+        // hold a negative zero that the rotation would turn positive.
+        let normal = match self.shape {
+            Local::Cuboid(_) if self.unrotated => normal,
+            _ => self.pose.rotation * normal,
+        };
+        Some((toi, normal))
     }
 }
+
+/// A margin, m (and per metre of ray), far above the rounding of a hit's time or of a box's
+/// corner at scene scales: a hit this far inside the leaf's box, or before the ray's end, is
+/// inside or before it whatever the rounding.
+const ENTRY_GUARD: Real = 1e-4;
 
 /// `1 / DOWN_RAY` by component.
 const INV_DOWN: Vector = Vector::new(1.0 / DOWN_RAY.x, 1.0 / DOWN_RAY.y, 1.0 / DOWN_RAY.z);
