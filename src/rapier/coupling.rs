@@ -2,6 +2,7 @@
 //! weight of the fluid it displaces, upwards, and a viscous drag towards the fluid's motion;
 //! the fluid feels the drag back.
 
+use super::blob_set::BlobHandle;
 use crate::blob::Blob;
 use crate::math::{Real, Vector, UP};
 use rapier3d::prelude::{Collider, ColliderHandle, Ray, RigidBody, RigidBodyHandle};
@@ -145,22 +146,128 @@ fn barycentric(x: Real, z: Real, p: Vector, q: Vector, r: Vector) -> Option<[Rea
     (u >= -1e-6 && v >= -1e-6 && w >= -1e-6).then_some([w, u, v])
 }
 
-/// Stokes drag on a prop over `dt`: the impulse (N s, at the centre of mass) of
-/// `6 pi mu R (u - v)` and the factor that keeps its spin under the torque `-8 pi mu R^3 w`,
-/// with R the radius of the sphere of the displaced volume. Both are integrated exactly (the
-/// prop's motion relaxes towards the fluid's), so even a light prop in a thick fluid stays
-/// stable.
-pub(crate) fn drag(body: &RigidBody, imm: &Immersion, viscosity: Real, dt: Real) -> (Vector, Real) {
-    let m = body.mass();
-    if m <= 0.0 || viscosity <= 0.0 {
-        return (Vector::ZERO, 1.0);
-    }
+/// One immersion's Stokes drag on a prop: the linear rate `6 pi mu R` (kg/s) and the spin
+/// decay rate numerator `8 pi mu R^3 / (2/5 R^2) = 20 pi mu R` (kg/s; over the prop's mass it is
+/// the spin's decay rate for a solid sphere's inertia), with R the radius of the sphere of the
+/// displaced volume.
+pub(crate) fn stokes_rates(imm: &Immersion, viscosity: Real) -> (Real, Real) {
     let pi = std::f32::consts::PI;
     let r = (3.0 * imm.volume / (4.0 * pi)).cbrt();
-    let rel = body.linvel() - imm.fluid_velocity;
-    // v - u relaxes as e^(-c t / m).
-    let keep = (-6.0 * pi * viscosity * r * dt / m).exp();
-    // A solid sphere's inertia, 2/5 m R^2, for the rate of the spin's decay.
-    let spin_keep = (-8.0 * pi * viscosity * r * r * r * dt / (0.4 * m * r * r)).exp();
-    (-rel * ((1.0 - keep) * m), spin_keep)
+    (6.0 * pi * viscosity * r, 20.0 * pi * viscosity * r)
+}
+
+/// A prop's share of one blob's drag: what the fluid gets back once the step has moved it.
+#[derive(Debug, Clone)]
+pub(crate) struct DragPart {
+    pub blob: BlobHandle,
+    pub collider: ColliderHandle,
+    /// The control points it cuts, with weights summing to 1.
+    pub points: Vec<(usize, Real)>,
+    /// `6 pi mu R`, kg/s.
+    pub rate: Real,
+    /// The fluid's velocity there, m/s.
+    pub fluid_velocity: Vector,
+    /// The mass of one control point of the blob, kg.
+    pub point_mass: Real,
+}
+
+/// Everything the fluid does to one body over a step, summed over its colliders and blobs.
+#[derive(Debug, Clone)]
+pub(crate) struct Soak {
+    pub body: RigidBodyHandle,
+    /// Buoyancy, N, and its torque about the centre of mass, N m.
+    pub buoyancy: Vector,
+    pub torque: Vector,
+    /// Sum of `6 pi mu R`, kg/s, and of `6 pi mu R u`, kg m/s^2.
+    pub rate: Real,
+    pub rate_velocity: Vector,
+    /// Sum of the spin decay numerators, kg/s.
+    pub spin_rate: Real,
+    pub parts: Vec<DragPart>,
+}
+
+/// A body's motion over the coming step, solved in closed form: the velocity rapier moves it
+/// with (the step's mean, its gravity taken off) and the one it ends with.
+#[derive(Debug, Clone)]
+pub(crate) struct Plan {
+    pub body: RigidBodyHandle,
+    /// The centre of mass before the step, m.
+    pub start: Vector,
+    pub linear_mean: Vector,
+    pub linear_end: Vector,
+    pub angular_mean: Vector,
+    pub angular_end: Vector,
+    pub parts: Vec<DragPart>,
+}
+
+/// `(1 - e^-k) / k` and `e^-k`: the mean and the end of a unit relaxation over k relaxation
+/// times.
+fn relaxation(k: Real) -> (Real, Real) {
+    let keep = (-k).exp();
+    let mean = if k < 1e-3 {
+        1.0 - 0.5 * k + k * k / 6.0
+    } else {
+        -(-k).exp_m1() / k
+    };
+    (mean, keep)
+}
+
+/// The step of a body in the fluid: `v' = a - (v - u) / T` with `a` its gravity plus buoyancy
+/// over its mass, `T = m / sum(6 pi mu R)` and `u` the rate-weighted fluid velocity, solved
+/// exactly over `dt` from its velocity now (`v(t) = w + (v0 - w) e^(-t/T)`, `w = u + a T`);
+/// likewise the spin under the buoyancy's torque, `w' = I^-1 tau - w / T_s`. Integrating the
+/// drag with the forces (rather than after rapier has integrated them) keeps a ball whose
+/// relaxation time is short against the step at Stokes' speed. `None`: no drag to integrate
+/// (massless body, no viscosity): the forces go to rapier as they are.
+pub(crate) fn plan(body: &RigidBody, gravity: Vector, soak: Soak, dt: Real) -> Option<Plan> {
+    let m = body.mass();
+    if !(m > 0.0 && soak.rate > 0.0 && dt > 0.0) {
+        return None;
+    }
+    let a = gravity * body.gravity_scale() + soak.buoyancy / m;
+    let t = m / soak.rate;
+    let u = soak.rate_velocity / soak.rate;
+    let terminal = u + a * t;
+    let (mean, keep) = relaxation(dt / t);
+    let v0 = body.linvel();
+    let spin_t = m / soak.spin_rate.max(Real::MIN_POSITIVE);
+    let spin_terminal = body.mass_properties().effective_world_inv_inertia * soak.torque * spin_t;
+    let (spin_mean, spin_keep) = relaxation(dt / spin_t);
+    let w0 = body.angvel();
+    let plan = Plan {
+        body: soak.body,
+        start: body.center_of_mass(),
+        linear_mean: terminal + (v0 - terminal) * mean,
+        linear_end: terminal + (v0 - terminal) * keep,
+        angular_mean: spin_terminal + (w0 - spin_terminal) * spin_mean,
+        angular_end: spin_terminal + (w0 - spin_terminal) * spin_keep,
+        parts: soak.parts,
+    };
+    let finite = [
+        plan.linear_mean,
+        plan.linear_end,
+        plan.angular_mean,
+        plan.angular_end,
+    ]
+    .into_iter()
+    .all(crate::math::is_finite);
+    finite.then_some(plan)
+}
+
+/// After rapier's step: the body's true velocity is the plan's end plus whatever rapier's
+/// solver changed (contacts, joints). A contact that stopped the mean motion stops the true
+/// motion into it too.
+pub(crate) fn true_velocity(planned_mean: Vector, planned_end: Vector, after: Vector) -> Vector {
+    let change = after - planned_mean;
+    let mut v = planned_end + change;
+    // Rounding (the gravity taken off by a force) changes it by far less than this.
+    let significant = change.length() > 1e-5 + 1e-3 * planned_mean.length();
+    let n = change.normalize_or_zero();
+    if significant && n != Vector::ZERO {
+        let into = v.dot(n);
+        if into < 0.0 {
+            v -= n * into;
+        }
+    }
+    v
 }

@@ -52,6 +52,10 @@ pub struct FluidPipeline {
     others: Vec<Vector>,
     others_velocity: Vec<Vector>,
     applied: Vec<(RigidBodyHandle, Vector, Vector)>,
+    /// The immersed props' motion over the step under way (see `coupling::plan`).
+    plans: Vec<coupling::Plan>,
+    /// Drag over the last step (collider, mean force N), once the step has moved the props.
+    drags: Vec<(ColliderHandle, Vector)>,
     last_frf_us: f64,
 }
 
@@ -68,6 +72,8 @@ impl Default for FluidPipeline {
             others: Vec::new(),
             others_velocity: Vec::new(),
             applied: Vec::new(),
+            plans: Vec::new(),
+            drags: Vec::new(),
             last_frf_us: 0.0,
         }
     }
@@ -138,6 +144,7 @@ impl FluidPipeline {
             }
         }
         let dt = world.integration_parameters.dt;
+        self.finish_plans(world, blobs, dt);
         self.time += dt as f64;
         self.prop_forces.clear();
         self.last_frf_us = 0.0;
@@ -347,8 +354,39 @@ impl FluidPipeline {
         impulses
     }
 
-    /// Stage 4: the flow's pushes and the drag on the props (impulses) and their buoyancy (a
-    /// force), all acting in rapier's next step, and the drag back on the fluid.
+    /// After rapier's step: the immersed props moved with their planned mean velocities; they
+    /// get their true velocities back, and the fluid the drag's reaction, from how far each
+    /// prop really moved (a prop held by a contact drags nothing).
+    fn finish_plans(&mut self, world: &mut PhysicsWorld, blobs: &mut BlobSet, dt: Real) {
+        self.drags.clear();
+        for plan in self.plans.drain(..) {
+            let Some(rb) = world.bodies.get_mut(plan.body) else {
+                continue;
+            };
+            let moved = rb.center_of_mass() - plan.start;
+            let v = coupling::true_velocity(plan.linear_mean, plan.linear_end, rb.linvel());
+            let w = plan.angular_end + (rb.angvel() - plan.angular_mean);
+            rb.set_linvel(v, true);
+            rb.set_angvel(w, true);
+            for part in plan.parts {
+                // The drag's impulse over the step, -6 pi mu R (x - u dt), on the prop; the
+                // fluid it cuts gets it back, shared by weight.
+                let impulse = -(moved - part.fluid_velocity * dt) * part.rate;
+                self.drags.push((part.collider, impulse / dt));
+                let Some(State::Sliding(blob)) = blobs.get_mut(part.blob).map(|b| &mut b.state)
+                else {
+                    continue;
+                };
+                for &(i, weight) in &part.points {
+                    blob.add_velocity(i, -impulse * (weight / part.point_mass));
+                }
+            }
+        }
+    }
+
+    /// Stage 4: the flow's pushes on the props (impulses), and the motion the fluid gives the
+    /// props inside it over rapier's next step: buoyancy and Stokes drag integrated with
+    /// gravity in closed form (`coupling::plan`).
     fn couple(
         &mut self,
         world: &mut PhysicsWorld,
@@ -396,9 +434,17 @@ impl FluidPipeline {
             self.prop_forces = forces;
             return;
         }
-        // Props inside the fluid.
-        for fb in blobs.iter_mut() {
-            let State::Sliding(blob) = &mut fb.state else {
+        for &(h, drag) in &self.drags {
+            if let Some(k) = entry(&mut forces, world, h) {
+                forces[k].drag += drag;
+            }
+        }
+        // Props inside the fluid, gathered by body (a body may sit in several blobs, with
+        // several colliders).
+        let mut soaks: Vec<coupling::Soak> = Vec::new();
+        let handles: Vec<BlobHandle> = blobs.iter().map(|(h, _)| h).collect();
+        for handle in handles {
+            let Some(State::Sliding(blob)) = blobs.get_mut(handle).map(|b| &mut b.state) else {
                 continue;
             };
             let (lo, hi) = blob.bounds();
@@ -433,30 +479,77 @@ impl FluidPipeline {
                     continue;
                 };
                 let body = forces[k].body;
-                let Some(rb) = world.bodies.get_mut(body) else {
+                let Some(rb) = world.bodies.get(body) else {
                     continue;
                 };
                 let buoyancy = -gravity * (density * imm.volume);
-                let (drag, spin_keep) = coupling::drag(rb, &imm, viscosity, dt);
-                // Buoyancy is a force rapier integrates with gravity in its next step (as an
-                // impulse after the step it would lag gravity by a step and float props too
-                // low); it acts at the centre of the displaced fluid, so it rights a prop.
+                // It acts at the centre of the displaced fluid, so it rights a prop.
                 let torque = (imm.centre - rb.center_of_mass()).cross(buoyancy);
-                rb.add_force(buoyancy, true);
-                rb.add_torque(torque, true);
-                self.applied.push((body, buoyancy, torque));
-                // Drag relaxes the prop's motion towards the fluid's, at its centre of mass.
-                rb.apply_impulse(drag, true);
-                let spin = rb.angvel();
-                rb.set_angvel(spin * spin_keep, true);
-                // The drag's reaction slows (or carries) the fluid it cuts, shared by weight.
-                for &(i, w) in &imm.points {
-                    blob.add_velocity(i, -drag * (w / point_mass));
-                }
+                let (rate, spin_rate) = coupling::stokes_rates(&imm, viscosity.max(0.0));
+                let id = |b: RigidBodyHandle| {
+                    let (i, g) = b.into_raw_parts();
+                    (u64::from(g) << 32) | u64::from(i)
+                };
+                let s = match soaks.binary_search_by_key(&id(body), |s| id(s.body)) {
+                    Ok(s) => s,
+                    Err(s) => {
+                        soaks.insert(
+                            s,
+                            coupling::Soak {
+                                body,
+                                buoyancy: Vector::ZERO,
+                                torque: Vector::ZERO,
+                                rate: 0.0,
+                                rate_velocity: Vector::ZERO,
+                                spin_rate: 0.0,
+                                parts: Vec::new(),
+                            },
+                        );
+                        s
+                    }
+                };
+                let soak = &mut soaks[s];
+                soak.buoyancy += buoyancy;
+                soak.torque += torque;
+                soak.rate += rate;
+                soak.rate_velocity += imm.fluid_velocity * rate;
+                soak.spin_rate += spin_rate;
+                soak.parts.push(coupling::DragPart {
+                    blob: handle,
+                    collider: h,
+                    points: imm.points,
+                    rate,
+                    fluid_velocity: imm.fluid_velocity,
+                    point_mass,
+                });
                 let f = &mut forces[k];
                 f.displaced_volume += imm.volume;
                 f.buoyancy += buoyancy;
-                f.drag += drag / dt;
+            }
+        }
+        for soak in soaks {
+            let Some(rb) = world.bodies.get_mut(soak.body) else {
+                continue;
+            };
+            let (body, buoyancy, torque) = (soak.body, soak.buoyancy, soak.torque);
+            match coupling::plan(rb, gravity, soak, dt) {
+                Some(plan) => {
+                    // rapier moves the body at the step's mean velocity, its gravity taken off
+                    // by a force (taken back after the step); buoyancy and drag are in the
+                    // plan.
+                    let weight = gravity * (rb.gravity_scale() * rb.mass());
+                    rb.add_force(-weight, true);
+                    self.applied.push((body, -weight, Vector::ZERO));
+                    rb.set_linvel(plan.linear_mean, true);
+                    rb.set_angvel(plan.angular_mean, true);
+                    self.plans.push(plan);
+                }
+                None => {
+                    // No drag: buoyancy is a force rapier integrates with gravity.
+                    rb.add_force(buoyancy, true);
+                    rb.add_torque(torque, true);
+                    self.applied.push((body, buoyancy, torque));
+                }
             }
         }
         self.prop_forces = forces;

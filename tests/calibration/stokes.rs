@@ -13,14 +13,14 @@
 //! of 1/60 s. Stokes gives 0.45 m/s at a Reynolds number of 0.13. Its speed is measured from
 //! its positions once it has been under the surface for 0.5 s (nine times its relaxation time
 //! `2 rho_s R^2 / (9 mu)` = 0.054 s) until its bottom is 0.3 m off the floor; it must be
-//! within 15 % of Stokes (measured: +3 %).
+//! within 15 % of Stokes (measured: -1.4 %).
 //!
-//! The coupling adds the drag once a step, as an exact relaxation, while rapier integrates
-//! gravity and buoyancy in its solver sub-steps, so a step moves a ball slightly faster than
-//! Stokes, the more so the shorter its relaxation time is against the step (`k = dt /
-//! relaxation time`): measured in this pool at 1/60 s, +0.5 % at k = 0.10 (a 0.28 m tungsten
-//! ball), +3 % at k = 0.31 (this one), +15 % at k = 0.85 (a 0.15 m steel ball, the rapier
-//! props test's); -0.5 % for the tungsten ball at 1/240 s.
+//! The coupling integrates the drag together with gravity and buoyancy over each step (the
+//! exact solution of `v' = g_eff - (v - u) / T`), so the speed holds even where the relaxation
+//! time is about one step (`k = dt / relaxation time` near 1). Measured in this pool at 1/60 s:
+//! 0.986 of Stokes at k = 0.31 (this ball), 0.985 at k = 0.85 (a 0.15 m steel ball), 0.962 at
+//! k = 0.96 (a 0.1 m steel ball in lava of 2600 kg/m^3 and 1000 Pa s); the drag applied after
+//! rapier's gravity step had given 1.032, 1.149 and 1.117.
 
 use frf::rapier::{BlobSet, FluidBlobBuilder, FluidPipeline};
 use frf::{FluidParams, RestShape, Vector};
@@ -29,9 +29,11 @@ use std::sync::Arc;
 
 const G: f32 = 9.81;
 
-#[test]
-fn a_heavy_ball_sinks_through_a_deep_pool_at_the_stokes_speed() {
-    let (rho_f, mu, rho_s, r) = (1200.0f32, 2000.0f32, 7800.0f32, 0.25f32);
+/// A pool of fluid (density `rho_f`, viscosity `mu`) settled in the basin, a ball (radius
+/// `r`, density `rho_s`) let go just above the middle of its surface: the ball's steady
+/// sinking speed and Stokes' (both m/s), the Reynolds number and the displaced volume over
+/// the ball's.
+fn sink(rho_f: f32, mu: f32, rho_s: f32, r: f32) -> (f32, f32, f32, f32) {
     let mut world = PhysicsWorld::default();
     // A flat floor out to r = 4 m, then sides rising at 30 degrees (softplus-joined).
     let softplus = |u: f32| if u > 20.0 { u } else { u.exp().ln_1p() };
@@ -101,13 +103,41 @@ fn a_heavy_ball_sinks_through_a_deep_pool_at_the_stokes_speed() {
         .prop_forces()
         .first()
         .map_or(0.0, |f| f.displaced_volume);
+    let k = (1.0 / 60.0) / (2.0 * rho_s * r * r / (9.0 * mu));
     eprintln!(
-        "stokes: lake {depth:.2} m deep; sank at {speed:.4} m/s over {:.2} s, Stokes {stokes:.4} \
-         m/s ({:.3}), Re {reynolds:.2}; displaced volume {:.3} of the ball's",
+        "stokes: R {r} m, rho_s {rho_s}, mu {mu} (k = {k:.2}): lake {depth:.2} m deep; sank at \
+         {speed:.4} m/s over {:.2} s, Stokes {stokes:.4} m/s ({:.3}), Re {reynolds:.2}; \
+         displaced volume {:.3} of the ball's",
         t1 - t0,
         speed / stokes,
         displaced / full
     );
+    (speed, stokes, reynolds, displaced / full)
+}
+
+#[test]
+fn a_heavy_ball_sinks_through_a_deep_pool_at_the_stokes_speed() {
+    let (speed, stokes, reynolds, _) = sink(1200.0, 2000.0, 7800.0, 0.25);
     assert!(reynolds < 1.0);
     assert!((speed / stokes - 1.0).abs() < 0.15, "{speed} vs {stokes}");
+}
+
+/// The hard cases: balls whose relaxation time `T = 2 rho_s R^2 / (9 mu)` is about one step
+/// (`k = dt / T` = 0.85 for a 0.15 m steel ball in the glue, 0.96 for a 0.1 m one in lava of
+/// 2600 kg/m^3 and 1000 Pa s), where a drag applied after rapier has integrated gravity made
+/// them sink 12-15 % too fast. With the drag integrated together with gravity and buoyancy,
+/// each sinks within 5 % of Stokes' speed.
+#[test]
+fn balls_relaxing_within_a_step_sink_at_the_stokes_speed() {
+    for (rho_f, mu, rho_s, r) in [
+        (1200.0, 2000.0, 7800.0, 0.15),
+        (2600.0, 1000.0, 7800.0, 0.1),
+    ] {
+        let (speed, stokes, reynolds, _) = sink(rho_f, mu, rho_s, r);
+        assert!(reynolds < 1.0);
+        assert!(
+            (speed / stokes - 1.0).abs() < 0.05,
+            "R {r} m in {mu} Pa s: {speed} m/s vs Stokes {stokes}"
+        );
+    }
 }

@@ -125,15 +125,29 @@ const GLUE_DENSITY: f32 = 1200.0;
 const GLUE_VISCOSITY: f32 = 2000.0;
 
 /// A ball lighter than the fluid floats: it settles with its weight equal to the weight of the
-/// fluid it displaces (Archimedes, within 2 %), its bottom well above the ground. A steel ball
+/// fluid it displaces (Archimedes, within 2 %), its bottom well above the ground. It settles at
+/// the Stokes-limited rate (the drag of the 2000 Pa s glue against the buoyancy's change with
+/// depth: a time constant of about 7 s, hence 30 s), its weight balanced by buoyancy and drag
+/// together (within 1 %) all along. A steel ball
 /// sinks, slowly: once under the surface it moves no faster than Stokes' terminal speed
 /// `2 (rho_s - rho_f) g R^2 / (9 mu)` (0.16 m/s here; 20 % allowed for the sampling of the
 /// displaced volume), and it ends on the ground under the fluid.
 #[test]
 fn dense_sinks_and_light_floats() {
     let g = 9.81;
-    let (y_light, m_light, f_light, _) = pool_and_ball(300.0, 6.0);
+    let (y_light, m_light, f_light, _) = pool_and_ball(300.0, 30.0);
     let weight = m_light * g;
+    eprintln!(
+        "props: light ball at {y_light} m: buoyancy {} N, drag {} N, weight {weight} N",
+        f_light.buoyancy.y, f_light.drag.y
+    );
+    // Its motion is steady (it relaxes in 1/20 of a step): the forces balance all the way.
+    assert!(
+        (f_light.buoyancy.y + f_light.drag.y - weight).abs() < 0.01 * weight,
+        "buoyancy {} N and drag {} N against weight {weight} N",
+        f_light.buoyancy.y,
+        f_light.drag.y
+    );
     assert!(y_light > 0.5, "the light ball sank to {y_light}");
     assert!(
         (f_light.buoyancy.y - weight).abs() < 0.02 * weight,
