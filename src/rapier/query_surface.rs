@@ -170,6 +170,7 @@ impl<'a> QuerySurface<'a> {
 
     /// The downward ray's hit as the pipeline gives it: time of impact and world normal (not
     /// yet normalized or turned up).
+    #[inline]
     fn ground_ray(&self, origin: Vector, max_dist: Real) -> Option<(Real, Vector)> {
         let ray = Ray::new(origin, DOWN_RAY);
         if let Some(region) = &self.region {
@@ -204,6 +205,7 @@ impl Ground<'_> {
     /// its BVH traversal reaches the collider only if the ray enters the collider's box before
     /// `max_dist`; then parry's posed cast (the ray into the shape's frame, the local cast,
     /// the normal back out) keeps a hit strictly before `max_dist`.
+    #[inline]
     fn cast(&self, ray: &Ray, max_dist: Real) -> Option<(Real, Vector)> {
         let (toi, normal) = match self.shape {
             Local::Cuboid(half) if self.unrotated => {
@@ -226,7 +228,8 @@ impl Ground<'_> {
                 (hit.time_of_impact, hit.normal)
             }
         };
-        if !(toi < max_dist) {
+        // As the traversal keeps a leaf's hit: strictly before the end (so never a NaN).
+        if toi.is_nan() || toi >= max_dist {
             return None;
         }
         // The traversal's test, which a hit inside the leaf's box, well before the end of the
@@ -293,6 +296,7 @@ fn enters_before(aabb: &Aabb, origin: Vector, max_dist: Real) -> bool {
 /// (`Aabb::cast_local_ray_and_get_normal`: `clip_aabb_line`, then the solid case), step for
 /// step so that it gives the same bits, inlined (`inv` is `1 / dir`, made once). A ray
 /// starting inside has time 0 and a zero normal.
+#[inline]
 fn cuboid_ray(
     half: Vector,
     o: Vector,
