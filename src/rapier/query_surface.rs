@@ -32,6 +32,8 @@ struct Region<'a> {
     lo: Vector,
     hi: Vector,
     grounds: Vec<Ground<'a>>,
+    /// Some obstacle's broad-phase box meets it.
+    obstacles_near: bool,
 }
 
 /// One ground collider as the pipeline's ray cast sees it.
@@ -139,7 +141,21 @@ impl<'a> QuerySurface<'a> {
                 shape,
             });
         }
-        self.region = Some(Region { lo, hi, grounds });
+        let obstacles_near = self.obstacles.is_some_and(|q| {
+            q.bvh
+                .leaves(|node| node.aabb().intersects(&region))
+                .any(|leaf| {
+                    q.colliders
+                        .get_unknown_gen(leaf)
+                        .is_none_or(|(co, h)| q.filter.test(q.bodies, h, co))
+                })
+        });
+        self.region = Some(Region {
+            lo,
+            hi,
+            grounds,
+            obstacles_near,
+        });
     }
 
     /// How many ground colliders the focused region holds (`None`: not focused, every ray
@@ -410,6 +426,17 @@ impl SlidingSurface for QuerySurface<'_> {
     fn obstacle(&self, from: Vector, to: Vector) -> Option<ObstacleHit> {
         let q = self.obstacles.as_ref()?;
         let a = from + UP * OBSTACLE_LIFT;
+        if let Some(region) = self.region.as_ref().filter(|r| !r.obstacles_near) {
+            // Both queries below only reach colliders whose boxes come within the lift of the
+            // move: none does, if the move stays inside a region no obstacle's box meets.
+            let end = a + (to - from);
+            let reach = Vector::splat(OBSTACLE_LIFT + RAY_BOX_SLACK);
+            let (lo, hi) = (a.min(end) - reach, a.max(end) + reach);
+            let inside = lo.cmpge(region.lo).all() && hi.cmple(region.hi).all();
+            if inside && crate::math::is_finite(lo) && crate::math::is_finite(hi) {
+                return None;
+            }
+        }
         // Already inside a solid (it moved onto the point): out by the shortest way.
         if let Some((h, proj)) = q.project_point(a, OBSTACLE_LIFT, false) {
             if proj.is_inside {

@@ -145,21 +145,29 @@ fn focused_rays_over_two_grounds_fall_back_where_both_can_be_hit() {
     assert!(hits > 1000 && misses > 300, "{hits} hits, {misses} misses");
 }
 
-/// The final state of a blob dropped on a bumpy slope, and of one dropped on a flat box (the
-/// trade report's salva scene), both with ring sampling: focused and through the pipeline,
-/// bitwise the same control points, velocities and SV vertices after landing and 2 s of
-/// sliding.
+/// The final state of a blob dropped on a bumpy slope, on the same slope with a light crate
+/// in its path (an obstacle it pushes), and on a flat box (the trade report's salva scene), all
+/// with ring sampling: focused and through the pipeline, bitwise the same control points,
+/// velocities and SV vertices (and crate position) after 2.5 s of falling, landing and sliding.
 #[test]
 fn a_focused_sliding_run_is_bitwise_the_pipelines() {
     let angle = 20f32.to_radians();
-    for scene in ["slope", "flat box"] {
+    for scene in ["slope", "slope and crate", "flat box"] {
         let state = |focus: bool| {
             let mut world = match scene {
-                "slope" => {
-                    world_with_terrain(40.0, move |x, z| -angle.tan() * x + 0.1 * (0.7 * z).sin())
-                }
-                _ => flat_world(),
+                "flat box" => flat_world(),
+                _ => world_with_terrain(40.0, move |x, z| -angle.tan() * x + 0.1 * (0.7 * z).sin()),
             };
+            let crate_body = (scene == "slope and crate").then(|| {
+                let body = world.insert_body(
+                    RigidBodyBuilder::dynamic().translation(Vector::new(-1.0, 0.7, 0.2)),
+                );
+                world.insert_collider(
+                    ColliderBuilder::cuboid(0.3, 0.3, 0.3).density(50.0),
+                    Some(body),
+                );
+                body
+            });
             let mut blobs = BlobSet::new();
             let h = spawn(
                 &mut blobs,
@@ -170,28 +178,36 @@ fn a_focused_sliding_run_is_bitwise_the_pipelines() {
             );
             let mut fluid = FluidPipeline::new();
             fluid.focus_ground = focus;
-            run(&mut fluid, &mut world, &mut blobs, 150);
+            let mut pushed = false;
+            for _ in 0..150 {
+                fluid.step(&mut world, &mut blobs);
+                assert_finite(&blobs, &world);
+                pushed |= fluid.prop_forces().iter().any(|f| f.push != Vector::ZERO);
+            }
             let s = blobs.get(h).unwrap().sliding().expect("landed");
             let travel = s.centroid().x + 3.0;
+            let at = crate_body.map(|b| world.bodies[b].translation());
             let bits: Vec<u32> = s
                 .control_points()
                 .iter()
                 .chain(s.velocities())
                 .chain(s.surface_vertices())
+                .chain(at.as_ref())
                 .flat_map(|v| v.to_array())
                 .map(f32::to_bits)
                 .collect();
-            (bits, travel)
+            (bits, travel, pushed)
         };
-        let (focused, travel) = state(true);
-        let (plain, _) = state(false);
+        let (focused, travel, pushed) = state(true);
+        let (plain, _, _) = state(false);
         eprintln!(
-            "focus: {scene}: travelled {travel:.3} m, {} numbers compared",
+            "focus: {scene}: travelled {travel:.3} m, pushed a crate: {pushed}, {} numbers compared",
             focused.len()
         );
-        if scene == "slope" {
+        if scene != "flat box" {
             assert!(travel > 0.5, "the blob slid {travel} m");
         }
+        assert_eq!(pushed, scene == "slope and crate", "{scene}");
         assert!(focused == plain, "{scene}: the focused run differs");
     }
 }
