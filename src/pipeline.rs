@@ -348,9 +348,20 @@ impl FrfPipeline {
         others_velocity: &[Vector],
     ) -> &StepStats {
         if blob.params.model == crate::params::ModelKind::Calibrated {
-            // The calibrated model (src/calibrated): lubrication theory on the same points.
+            // The calibrated model (src/calibrated): lubrication theory on the same points; the
+            // other blobs' points add their fluid to the free surface, and meet this blob's in
+            // the same inelastic contact.
             let (stats, impulses) = (&mut self.stats, &mut self.impulses);
-            crate::calibrated::step(blob, surface, gravity, dt, stats, impulses);
+            crate::calibrated::step(
+                blob,
+                surface,
+                gravity,
+                dt,
+                others,
+                others_velocity,
+                stats,
+                impulses,
+            );
             return &self.stats;
         }
         self.run::<dyn SlidingSurface, Serial>(blob, surface, gravity, dt, others, others_velocity)

@@ -116,6 +116,19 @@ impl FilmLaw {
     }
 }
 
+impl FilmLaw {
+    /// The viscous time `T = h^2 / (3 nu)`, s: how long a layer of thickness `h` (m) keeps a
+    /// velocity that differs from the film law's.
+    #[inline]
+    pub(crate) fn relaxation_time(&self, h: Real) -> Real {
+        if h > 0.0 {
+            h * h / (3.0 * self.nu)
+        } else {
+            0.0
+        }
+    }
+}
+
 /// How far each point's velocity is blended towards the fluid's mean velocity around it.
 pub(crate) const VELOCITY_BLEND: Real = 1.0;
 
@@ -169,20 +182,53 @@ pub(crate) fn smooth_velocities(
     }
 }
 
-/// The largest explicit sub-step for the whole blob, s:
-/// - diffusion: `C H^2 / D_max`, i.e. `C H^2 3 nu / (g cos(theta) h^3)` at the worst point
-///   (the model page's bound, C = 0.1), less where a yield stress holds the fluid;
-/// - no point moves more than half a support radius;
-/// - no two neighbours' distance changes by more than a fifth of it.
+/// The largest sub-step the thickness waves allow, s: the smallest over the points on the
+/// ground of
 ///
-/// Points in the air (falling freely, integrated exactly) do not count.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn stable_step(
+/// `dt = (1 + sqrt(1 + 4 A T)) / A`, `A = 2 D / (C H^2)`, `T = h^2 / (3 nu)`,
+///
+/// with D the layer's diffusivity ([`FilmLaw::diffusivity`]) and C = 0.1. It is the exact
+/// stability limit of the step's scheme (the velocity relaxing to the film law's over the
+/// viscous time T, the friction taken implicitly, then the points moved) for a thickness
+/// wave of the kernel's shortest resolved length: with `w^2 = 2 g_n h / (C H^2)`,
+/// `w^2 dt^2 <= 4 + 2 dt / T`. Overdamped (`T` short against the step) it is the diffusion
+/// bound `C H^2 / D` of the film law alone (the model page's); inertial (T long, a runny fluid
+/// thicker than a few centimetres) it grows to the wave bound `sqrt(2 C) H / sqrt(g_n h)`,
+/// which is what lets honey, mud and glue step 1/60 s frames at 3000 points.
+pub(crate) fn wave_step(
     law: &FilmLaw,
     support: Real,
     thickness: &[Real],
     g_normal: &[Real],
     drive: &[Vector],
+    on_ground: &[bool],
+) -> Real {
+    let mut best = f64::INFINITY;
+    let h2 = (support as f64) * (support as f64);
+    for i in 0..thickness.len() {
+        let h = thickness[i];
+        if !(on_ground[i] && h > 0.0) {
+            continue;
+        }
+        let d = law.diffusivity(g_normal[i], h, drive[i]) as f64;
+        if !(d > 0.0) {
+            continue;
+        }
+        let a = 2.0 * d / (DIFFUSION_SAFETY as f64 * h2);
+        let t = law.relaxation_time(h) as f64;
+        best = best.min((1.0 + (1.0 + 4.0 * a * t).sqrt()) / a);
+    }
+    best as Real
+}
+
+/// The largest sub-step the points' motion allows, s (Lagrangian bounds on the velocities the
+/// step will move them with):
+/// - no point moves more than half a support radius;
+/// - no two neighbours' distance changes by more than a fifth of it.
+///
+/// Points in the air (falling freely, integrated exactly) do not count.
+pub(crate) fn motion_step(
+    support: Real,
     velocity: &[Vector],
     on_ground: &[bool],
     pairs: &[super::neighbours::Pair],
@@ -200,25 +246,34 @@ pub(crate) fn stable_step(
     } else {
         Real::INFINITY
     };
-    let mut d_max: Real = 0.0;
     let mut u_max: Real = 0.0;
-    for i in 0..thickness.len() {
-        if on_ground[i] && thickness[i] > 0.0 {
-            d_max = d_max.max(law.diffusivity(g_normal[i], thickness[i], drive[i]));
-            u_max = u_max.max(velocity[i].length_squared());
+    for (u, g) in velocity.iter().zip(on_ground) {
+        if *g {
+            u_max = u_max.max(u.length_squared());
         }
     }
-    let diffusion = if d_max > 0.0 {
-        DIFFUSION_SAFETY * support * support / d_max
-    } else {
-        Real::INFINITY
-    };
     let moving = if u_max > 0.0 {
         MOVE_FRACTION * support / u_max.sqrt()
     } else {
         Real::INFINITY
     };
-    diffusion.min(moving).min(deform)
+    moving.min(deform)
+}
+
+/// The depth-averaged velocity after a sub-step of `dt` s: the momentum equation of the layer,
+/// `du/dt = a F - 3 nu u / h^2 = (u_f - u) / T`, with `u_f` the film law's velocity (Hulme's
+/// factor included) and `T = h^2 / (3 nu)` the viscous time, the friction taken implicitly:
+/// `u' = u_f + (u - u_f) T / (T + dt)`. Thin or very viscous layers (T short against dt) take
+/// the film law's velocity at once (the overdamped limit, lubrication theory); thick runny ones
+/// keep their momentum for about T: the first-order inertia correction, which also carries a
+/// blob's arrival velocity.
+#[inline]
+pub(crate) fn relax(law: &FilmLaw, velocity: Vector, film: Vector, h: Real, dt: Real) -> Vector {
+    let t = law.relaxation_time(h);
+    if !(t > 0.0) {
+        return film;
+    }
+    film + (velocity - film) * (t / (t + dt))
 }
 
 #[cfg(test)]

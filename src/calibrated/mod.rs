@@ -90,6 +90,17 @@ pub struct CalibratedState {
     scratch: Vec<Real>,
     mean_velocity: Vec<Vector>,
     backup: Vec<Vector>,
+    /// The film law's velocity at each point, m/s (the target the velocity relaxes to).
+    film: Vec<Vector>,
+    /// The velocities a sub-step moves the points with (XSPH-blended), m/s.
+    next: Vec<Vector>,
+    /// Each point's own velocity after the sub-step (the momentum kept), m/s.
+    relaxed: Vec<Vector>,
+    /// The gradient of the other blobs' thickness at each point (their fluid's free surface
+    /// adds to this blob's), unitless.
+    external: Vec<Vector>,
+    other_grid: Grid,
+    other_pairs: Vec<Pair>,
 }
 
 impl CalibratedState {
@@ -214,9 +225,16 @@ pub(crate) fn init(blob: &mut Blob) {
         scratch: Vec::new(),
         mean_velocity: Vec::new(),
         backup: Vec::new(),
+        film: Vec::new(),
+        next: Vec::new(),
+        relaxed: Vec::new(),
+        external: vec![Vector::ZERO; n],
+        other_grid: Grid::default(),
+        other_pairs: Vec::new(),
     };
     state.estimate_at(&blob.points, fallback_support(blob));
-    blob.velocities.iter_mut().for_each(|v| *v = Vector::ZERO);
+    // The builder's velocities (along the ground) are kept: the layer's momentum, which the
+    // viscous friction takes away over `h^2 / (3 nu)` (a blob handed off from flight).
     rebuild_surface(blob, &state);
     blob.calibrated = Some(Box::new(state));
 }
@@ -230,14 +248,18 @@ fn us(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e6
 }
 
-/// One frame of the calibrated model: sub-steps of the film law until `dt` is covered, then
-/// SV. Fills `stats` (the kernel estimates count as `repulsion_us`, the moves as `slide_us`)
-/// and the pushes on obstacles.
+/// One frame of the calibrated model: sub-steps of the layer's momentum equation until `dt` is
+/// covered, then SV. `others` are other blobs' control points near by (m, held fixed over the
+/// frame) and `others_velocity` their velocities (m/s): their fluid's free surface adds to
+/// this blob's, and the blobs meet in an inelastic contact (see `other_blobs` and `contact`). Fills `stats` (the kernel
+/// estimates count as `repulsion_us`, the moves as `slide_us`) and the pushes on obstacles.
 pub(crate) fn step(
     blob: &mut Blob,
     surface: &dyn SlidingSurface,
     gravity: Vector,
     dt: Real,
+    others: &[Vector],
+    others_velocity: &[Vector],
     stats: &mut StepStats,
     impulses: &mut Vec<ObstacleImpulse>,
 ) {
@@ -281,23 +303,42 @@ pub(crate) fn step(
         stats.pairs += st.pairs.len();
         stats.repulsion_us += us(t);
         let t = Instant::now();
+        other_blobs(blob, &mut st, others);
         flow_velocities(blob, &mut st, &law, gravity);
-        let bound = flow::stable_step(
+        let waves = flow::wave_step(
             &law,
             st.support,
             &st.estimate.thickness,
             &st.g_normal,
             &st.drive,
-            &blob.velocities,
             &blob.supported,
-            &st.pairs,
         )
         .min(longest);
+        // The motion bounds need the velocities the sub-step moves with, which depend on its
+        // length: take them at the wave bound, then again at the sub-step if it is shorter
+        // (a shorter sub-step keeps the velocities nearer the last ones, which passed).
+        let first = waves.min(remaining);
+        relaxed_velocities(blob, &mut st, &law, first);
+        let bound = waves.min(flow::motion_step(
+            st.support,
+            &st.next,
+            &blob.supported,
+            &st.pairs,
+        ));
         let h = if bound >= remaining || bound.is_nan() || bound <= 0.0 {
             remaining
         } else {
             remaining / (remaining / bound).ceil()
         };
+        if h != first {
+            relaxed_velocities(blob, &mut st, &law, h);
+        }
+        contact(blob, &mut st, others_velocity);
+        for (i, u) in st.relaxed.iter().enumerate() {
+            if blob.supported[i] {
+                blob.velocities[i] = *u;
+            }
+        }
         move_points(blob, &mut st, surface, gravity, h, stats, impulses);
         st.fresh = false;
         stats.slide_us += us(t);
@@ -349,36 +390,118 @@ fn reproject(
     st.fresh = false;
 }
 
-/// The film law's velocity at every point on the ground (points in the air keep theirs).
-fn flow_velocities(blob: &mut Blob, st: &mut CalibratedState, law: &FilmLaw, gravity: Vector) {
-    let mut re: Real = 0.0;
+/// The drive and the film law's velocity at every point on the ground (points in the air
+/// have neither).
+fn flow_velocities(blob: &Blob, st: &mut CalibratedState, law: &FilmLaw, gravity: Vector) {
     let n = blob.points.len();
+    st.film.clear();
+    st.film.resize(n, Vector::ZERO);
+    st.external.resize(n, Vector::ZERO);
     for i in 0..n {
         if !blob.supported[i] {
             st.drive[i] = Vector::ZERO;
             st.g_normal[i] = 0.0;
             continue;
         }
-        let (a, gn) = FilmLaw::drive(gravity, st.normals[i], st.estimate.gradient[i]);
-        let h = st.estimate.thickness[i];
-        let u = law.velocity(a, h);
+        let gradient = st.estimate.gradient[i] + st.external[i];
+        let (a, gn) = FilmLaw::drive(gravity, st.normals[i], gradient);
         st.drive[i] = a;
         st.g_normal[i] = gn;
-        blob.velocities[i] = u;
-        re = re.max(u.length() * h / law.nu);
+        st.film[i] = law.velocity(a, st.estimate.thickness[i]);
     }
-    st.reynolds = re;
+}
+
+/// The velocities of a sub-step of `h` s: each point's own relaxes towards the film law's over
+/// the viscous time ([`flow::relax`]), into `st.relaxed` (the momentum kept), and the points
+/// move with it blended to the fluid's mean around it (XSPH), into `st.next`. Only the motion is
+/// blended, not the momentum: blending the momentum every sub-step would be a viscosity that
+/// grows with the sub-step rate. Points in the air keep theirs. Keeps the largest Reynolds
+/// number `|u| h / nu`.
+fn relaxed_velocities(blob: &Blob, st: &mut CalibratedState, law: &FilmLaw, h: Real) {
+    let n = blob.points.len();
+    st.relaxed.clear();
+    st.relaxed.extend((0..n).map(|i| {
+        if blob.supported[i] {
+            flow::relax(
+                law,
+                blob.velocities[i],
+                st.film[i],
+                st.estimate.thickness[i],
+                h,
+            )
+        } else {
+            blob.velocities[i]
+        }
+    }));
+    st.next.clear();
+    st.next.extend_from_slice(&st.relaxed);
     flow::smooth_velocities(
         &st.pairs,
         &st.estimate.weights,
         &st.shares,
         thickness::wendland(0.0, st.support),
         &blob.supported,
-        &mut blob.velocities,
+        &mut st.next,
         flow::VELOCITY_BLEND,
         &mut st.mean_velocity,
         &mut st.scratch,
     );
+    let mut re: Real = 0.0;
+    for i in 0..n {
+        if blob.supported[i] {
+            re = re.max(st.next[i].length() * st.estimate.thickness[i] / law.nu);
+        }
+    }
+    st.reynolds = re;
+}
+
+/// Within half a support radius (about one and a half spacings) of another blob's point, a
+/// point's velocity towards it, relative to it, is halved away (the other blob's step takes the
+/// other half), in its motion and in its momentum: the paper's mode's inelastic contact, so two
+/// blobs that meet fast do not run into each other before the pressure of their common
+/// surface has turned them.
+fn contact(blob: &Blob, st: &mut CalibratedState, others_velocity: &[Vector]) {
+    let reach = 0.5 * st.support;
+    for p in &st.other_pairs {
+        let (i, j) = (p.i as usize, p.j as usize);
+        if !(p.r < reach && p.r > 0.0 && blob.supported[i]) {
+            continue;
+        }
+        let n = p.d / p.r;
+        let other = others_velocity.get(j).copied().unwrap_or(Vector::ZERO);
+        let approach = (st.next[i] - other).dot(n);
+        if approach < 0.0 {
+            let dv = n * (-0.5 * approach);
+            st.next[i] += dv;
+            st.relaxed[i] += dv;
+        }
+    }
+}
+
+/// The gradient of the other blobs' thickness at this blob's points, into `st.external`: the
+/// other points within the support radius taken as fluid of this blob's mean share (the
+/// pipeline passes positions only), summed with the same kernel as this blob's own thickness.
+/// Added to the blob's own thickness gradient, it is the slope of the two fluids' common free
+/// surface: where two blobs meet each pushes the other back with the hydrostatic pressure of
+/// its column (the symmetric SPH pressure force between the two sets of points), so they pile
+/// up against each other instead of passing through.
+fn other_blobs(blob: &Blob, st: &mut CalibratedState, others: &[Vector]) {
+    let n = blob.points.len();
+    st.external.clear();
+    st.external.resize(n, Vector::ZERO);
+    if others.is_empty() || n == 0 {
+        return;
+    }
+    let share = st.volume() / n as Real;
+    let support = st.support;
+    st.other_grid
+        .cross_pairs(&blob.points, others, support, &mut st.other_pairs);
+    for p in &st.other_pairs {
+        let i = p.i as usize;
+        if blob.supported[i] {
+            st.external[i] += p.d * (share * thickness::wendland_slope_over_r(p.r, support));
+        }
+    }
 }
 
 /// Moves every point by its velocity over `h` seconds: on the ground, stopping at walls and
@@ -404,8 +527,9 @@ fn move_points(
             rays += 1;
             match surface.cast_down(Vector::new(target.x, top, target.z), top - target.y + 1e-3) {
                 Some(hit) => {
+                    // Landing: the momentum along the ground is kept (the friction takes it).
                     blob.points[i] = hit.point;
-                    blob.velocities[i] = Vector::ZERO;
+                    blob.velocities[i] = vel - hit.normal * vel.dot(hit.normal);
                     blob.supported[i] = true;
                     st.normals[i] = hit.normal;
                 }
@@ -416,7 +540,10 @@ fn move_points(
             }
             continue;
         }
-        let mut vel = blob.velocities[i];
+        // `vel` moves the point (the XSPH-blended velocity), `mom` is its own velocity, the
+        // layer's momentum; a wall or a prop takes the same part of both.
+        let mut vel = st.next[i];
+        let mut mom = blob.velocities[i];
         if vel == Vector::ZERO {
             continue;
         }
@@ -430,6 +557,7 @@ fn move_points(
                 record_impulse(impulses, ob.id, ob.point, ob.normal * (push * mass * h));
                 vel -= ob.normal * into;
             }
+            mom -= ob.normal * mom.dot(ob.normal).min(0.0);
             target = ob.point + ob.normal * OBSTACLE_SKIN;
         }
         rays += 1;
@@ -439,26 +567,25 @@ fn move_points(
         match ground.filter(|_| !edge) {
             Some(hit) => {
                 if hit.point.y - from.y > climb * run + CLIMB_TOLERANCE {
-                    // A wall: the point stays.
+                    // A wall: the point stays, and loses its velocity into the wall.
                     let d =
                         Vector::new(target.x - from.x, 0.0, target.z - from.z).normalize_or_zero();
-                    let into = vel.dot(d);
-                    if into > 0.0 {
-                        vel -= d * into;
-                    }
-                    blob.velocities[i] = vel;
+                    mom -= d * mom.dot(d).max(0.0);
+                    blob.velocities[i] = mom;
                     continue;
                 }
-                vel -= hit.normal * vel.dot(hit.normal);
+                mom -= hit.normal * mom.dot(hit.normal);
                 blob.points[i] = hit.point;
                 st.normals[i] = hit.normal;
             }
             None => {
+                // Over an edge: it falls with the velocity it left with.
                 blob.points[i] = target;
                 blob.supported[i] = false;
+                mom = vel;
             }
         }
-        blob.velocities[i] = vel;
+        blob.velocities[i] = mom;
     }
     stats.rays += rays;
 }

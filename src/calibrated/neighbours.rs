@@ -86,6 +86,58 @@ impl Grid {
     }
 }
 
+impl Grid {
+    /// Every pair of a point of `a` and a point of `b` closer than `radius` (m), into `out`
+    /// (cleared first): `i` indexes `a`, `j` indexes `b`, `d = a_i - b_j`. The grid is of `b`'s
+    /// points; the pairs come out in `a`'s order, each point's in `b`'s cell order.
+    pub(crate) fn cross_pairs(
+        &mut self,
+        a: &[Vector],
+        b: &[Vector],
+        radius: Real,
+        out: &mut Vec<Pair>,
+    ) {
+        out.clear();
+        if !(radius > 0.0 && radius.is_finite()) || a.is_empty() || b.is_empty() {
+            return;
+        }
+        let inv = 1.0 / radius;
+        let r2 = radius * radius;
+        self.cells.clear();
+        self.cells.extend(b.iter().enumerate().map(|(k, p)| {
+            let (cx, cz) = cell_of(*p, inv);
+            (cell_key(cx, cz), k as u32)
+        }));
+        self.cells.sort_unstable();
+        let cells = &self.cells;
+        for (i, p) in a.iter().enumerate() {
+            if !crate::math::is_finite(*p) {
+                continue;
+            }
+            let (cx, cz) = cell_of(*p, inv);
+            for dx in -1..=1 {
+                for dz in -1..=1 {
+                    let key = cell_key(cx + dx, cz + dz);
+                    let lo = cells.partition_point(|c| c.0 < key);
+                    let hi = lo + cells[lo..].partition_point(|c| c.0 == key);
+                    for &(_, j) in &cells[lo..hi] {
+                        let d = *p - b[j as usize];
+                        let d2 = d.length_squared();
+                        if d2 < r2 {
+                            out.push(Pair {
+                                i: i as u32,
+                                j,
+                                d,
+                                r: d2.sqrt(),
+                            });
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -117,5 +169,34 @@ mod tests {
         have.sort_unstable();
         assert_eq!(have, want);
         assert!(got.iter().all(|p| (p.r - p.d.length()).abs() < 1e-6));
+    }
+
+    #[test]
+    fn cross_pairs_are_exactly_the_close_pairs_between_two_clouds() {
+        let cloud = |seed: Real, shift: Real| -> Vec<Vector> {
+            (0..150u32)
+                .map(|k| {
+                    let a = (k as Real * 0.618_034 + seed).fract();
+                    let b = (k as Real * 0.414_213_5 + seed).fract();
+                    Vector::new(4.0 * a - 2.0 + shift, 0.1 * a, 4.0 * b - 2.0)
+                })
+                .collect()
+        };
+        let (a, b) = (cloud(0.1, -1.5), cloud(0.37, 1.5));
+        let radius = 0.6;
+        let mut got = Vec::new();
+        Grid::default().cross_pairs(&a, &b, radius, &mut got);
+        let mut want = Vec::new();
+        for (i, p) in a.iter().enumerate() {
+            for (j, q) in b.iter().enumerate() {
+                if p.distance(*q) < radius {
+                    want.push((i as u32, j as u32));
+                }
+            }
+        }
+        let mut have: Vec<(u32, u32)> = got.iter().map(|p| (p.i, p.j)).collect();
+        have.sort_unstable();
+        assert!(!want.is_empty());
+        assert_eq!(have, want);
     }
 }

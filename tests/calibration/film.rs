@@ -8,9 +8,10 @@
 //!
 //! A sheet 8 m by 6 m, 0.3 m thick where it was laid, on a lattice of 0.25 m, is put on a
 //! 30-degree incline: dropped straight down its points stretch along the fall line by
-//! 1/cos(theta), so its thickness normal to the ground is `0.3 cos(theta)`. The points of its
-//! middle half (lengthwise) and 40 % (across), far from the ends where the sheet thins or
-//! piles up, move for 1 s; their mean speed must be within 5 % of the film law.
+//! 1/cos(theta), so its thickness normal to the ground is `0.3 cos(theta)`. Laid at rest, it
+//! reaches the film speed over the viscous time `h^2 / (3 nu)` (0.06 s); after 0.5 s of that,
+//! the points of its middle half (lengthwise) and 40 % (across), far from the ends where the
+//! sheet thins or piles up, move for 1 s; their mean speed must be within 5 % of the film law.
 
 use crate::*;
 use frf::{BlobBuilder, FluidParams, Material, ParrySurface};
@@ -30,6 +31,9 @@ fn a_long_uniform_sheet_flows_at_the_film_speed() {
     let t = angle.to_radians();
     let h = h0 * t.cos();
     let film = p.density * G * t.sin() * h * h / (3.0 * p.viscosity);
+    let mut pipeline = FrfPipeline::new();
+    let spin_up = run(&mut pipeline, &mut blob, &ground, 1.0 / 60.0, 30);
+    let t0 = blob.time();
     let start = blob.control_points().to_vec();
     let centre = blob.mean_point();
     let middle: Vec<usize> = (0..start.len())
@@ -38,14 +42,13 @@ fn a_long_uniform_sheet_flows_at_the_film_speed() {
             (d.x / t.cos()).abs() < 0.25 * lx && d.z.abs() < 0.2 * lz
         })
         .collect();
-    let mut pipeline = FrfPipeline::new();
-    let most = run(&mut pipeline, &mut blob, &ground, 1.0 / 60.0, 60);
+    let most = run(&mut pipeline, &mut blob, &ground, 1.0 / 60.0, 60).max(spin_up);
     let travelled: f32 = middle
         .iter()
         .map(|&i| (blob.control_points()[i] - start[i]).length())
         .sum::<f32>()
         / middle.len() as f32;
-    let speed = travelled / blob.time() as f32;
+    let speed = travelled / (blob.time() - t0) as f32;
     let c = blob.calibrated().unwrap();
     let thickness: f32 =
         middle.iter().map(|&i| c.thicknesses()[i]).sum::<f32>() / middle.len() as f32;

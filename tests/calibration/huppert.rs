@@ -36,7 +36,7 @@ fn spread(n: usize, t_end: f64) -> (Vec<(f64, f64)>, Blob, u64) {
     let mut substeps = 0u64;
     while blob.time() < t_end {
         // Frames a twentieth of the elapsed time: about 45 per decade.
-        let frame = (0.05 * blob.time()).clamp(0.01, t_end - blob.time());
+        let frame = (0.05 * blob.time()).max(0.01).min(t_end - blob.time());
         let s = pipeline.step(&mut blob, &ground, gravity(), frame as f32);
         assert_eq!(s.dropped_time, 0.0);
         substeps += s.substeps as u64;

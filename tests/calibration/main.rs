@@ -5,6 +5,7 @@
 mod bingham;
 mod film;
 mod huppert;
+mod inertia;
 mod presets;
 mod steps;
 #[cfg(feature = "rapier")]

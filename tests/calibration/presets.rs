@@ -79,3 +79,42 @@ fn every_preset_is_stable_at_game_steps_on_a_slope_and_runs_out_by_its_viscosity
         "andesite is below its yield thickness"
     );
 }
+
+/// The same cap with 3000 points (the kernel 3.9 times finer) on flat ground, every preset,
+/// the first second at 1/60 s with the default `max_substeps`: no frame drops time. The
+/// explicit diffusion bound `0.1 H^2 3 nu / (g h^3)` asked 239-435 sub-steps of the first
+/// frame of honey, mud and glue here; the bound of the layer with its momentum
+/// (`flow::wave_step`) is the wave bound `~0.45 H / sqrt(g h)` for such thick runny layers.
+#[test]
+fn every_preset_steps_game_frames_at_3000_points_without_dropping_time() {
+    let ground = ParrySurface::heightfield(frf::terrain::flat(40.0, 40.0, 0.0).unwrap());
+    for m in Material::ALL {
+        let mut blob = BlobBuilder::new(Arc::new(cap(3000)))
+            .params(FluidParams::preset(m))
+            .build(&ground)
+            .unwrap();
+        let mut pipeline = FrfPipeline::new();
+        let (mut first, mut most, mut total) = (0, 0, 0u32);
+        let frames = 60;
+        for f in 0..frames {
+            let s = pipeline.step(&mut blob, &ground, gravity(), 1.0 / 60.0);
+            assert_eq!(s.dropped_time, 0.0, "{m}: frame {f} dropped time");
+            if f == 0 {
+                first = s.substeps;
+            }
+            most = most.max(s.substeps);
+            total += s.substeps;
+        }
+        assert_finite(&blob);
+        let c = blob.calibrated().unwrap();
+        assert!((c.volume() / blob.rest().volume() - 1.0).abs() < 1e-4);
+        eprintln!(
+            "{:15} 3000 points, sub-steps at 1/60 s: first frame {first}, most {most}, mean \
+             {:.2}, {} folded",
+            m.name(),
+            total as f64 / frames as f64,
+            folded(&blob)
+        );
+        assert!(most <= 60, "{m}: {most} sub-steps in a frame");
+    }
+}

@@ -44,13 +44,19 @@ fn the_run_out_hardly_depends_on_the_frame_rate() {
     let start = runs[2].1 .1;
     let reference = runs[2].1 .0.centroid();
     let run_out = (reference - start).length();
-    for (hz, (b, _)) in &runs {
-        let off = (b.centroid() - reference).length();
-        eprintln!(
-            "{hz} Hz: centroid {:?}, {off:.4} m from 240 Hz's ({:.2} % of {run_out:.2} m)",
-            b.centroid(),
-            100.0 * off / run_out
-        );
+    let offs: Vec<(u32, f32)> = runs
+        .iter()
+        .map(|(hz, (b, _))| {
+            let off = (b.centroid() - reference).length();
+            eprintln!(
+                "{hz} Hz: centroid {:?}, {off:.4} m from 240 Hz's ({:.2} % of {run_out:.2} m)",
+                b.centroid(),
+                100.0 * off / run_out
+            );
+            (*hz, off)
+        })
+        .collect();
+    for (hz, off) in offs {
         assert!(off < 0.01 * run_out, "{hz} Hz is {off} m off");
     }
 }

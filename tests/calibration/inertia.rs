@@ -1,0 +1,152 @@
+//! The layer's momentum (the first-order inertia correction of lubrication theory): each
+//! point's depth-averaged velocity obeys `du/dt = (u_f - u) / T`, relaxing to the film law's
+//! `u_f` over the viscous time `T = h^2 / (3 nu)`. A thin or very viscous layer is at the film
+//! speed at once; a thick runny one keeps its momentum for about T.
+
+use crate::*;
+use frf::{BlobBuilder, FluidParams, Material, ParrySurface};
+use std::sync::Arc;
+
+/// A fresh 0.5 m cap of honey (T = 6 s at its middle: far from lubrication theory) slumping on
+/// flat ground is a dam break, whose fastest possible front is Ritter's inviscid
+/// `2 sqrt(g h0)` (4.4 m/s); the overdamped film law gave its rim tens of m/s. No point may be
+/// faster than Ritter's front over the first second.
+#[test]
+fn a_slumping_runny_blob_is_no_faster_than_a_dam_break() {
+    let ground = ParrySurface::heightfield(frf::terrain::flat(40.0, 40.0, 0.0).unwrap());
+    let mut blob = BlobBuilder::new(Arc::new(cap(201)))
+        .params(FluidParams::preset(Material::Honey))
+        .build(&ground)
+        .unwrap();
+    let h0 = blob.calibrated().unwrap().max_thickness();
+    let mut pipeline = FrfPipeline::new();
+    run(&mut pipeline, &mut blob, &ground, 1.0 / 60.0, 1);
+    // What the overdamped film law would have moved the steepest point with.
+    let nu = 19.0 / 1420.0;
+    let c = blob.calibrated().unwrap();
+    let film = c
+        .drive()
+        .iter()
+        .zip(c.thicknesses())
+        .map(|(a, h)| a.length() * h * h / (3.0 * nu))
+        .fold(0.0, f32::max);
+    let mut fastest: f32 = 0.0;
+    for _ in 1..60 {
+        run(&mut pipeline, &mut blob, &ground, 1.0 / 60.0, 1);
+        fastest = blob
+            .velocities()
+            .iter()
+            .map(|v| v.length())
+            .fold(fastest, f32::max);
+    }
+    let ritter = 2.0 * (G * h0).sqrt();
+    eprintln!(
+        "honey slump: fastest point {fastest:.3} m/s, Ritter's front {ritter:.3} m/s, the film \
+         law at the start {film:.1} m/s; footprint {:.3} m after 1 s",
+        blob.footprint_radius()
+    );
+    assert!(fastest < ritter, "{fastest} m/s");
+    assert!(fastest > 0.1, "it slumps: {fastest} m/s");
+    assert!(blob.footprint_radius() > 1.1);
+}
+
+/// A uniform sheet of golden syrup 0.2 m thick (T = h^2 / (3 nu) = 0.27 s) arriving at 3 m/s on
+/// flat ground (a blob handed off from flight keeps its velocity along the ground) coasts
+/// `v T` if every column kept its thickness: 0.8 m. Its rim is thinner (more friction) and it
+/// thins as it spreads, so a little less; the same sheet laid at rest does not move at all.
+/// Measured: the centroid's travel over 3 s against `v T`.
+#[test]
+fn a_blob_arriving_at_3_m_s_coasts_about_v_t_before_it_spreads() {
+    let ground = ParrySurface::heightfield(frf::terrain::flat(40.0, 40.0, 0.0).unwrap());
+    let (h0, v) = (0.2f32, 3.0f32);
+    let travel = |speed: f32| {
+        let mut blob = BlobBuilder::new(Arc::new(sheet(3.0, 3.0, 0.1, h0)))
+            .params(FluidParams::preset(Material::GoldenSyrup))
+            .position(frf::Vector::new(-1.5, 0.0, -1.5))
+            .velocity(frf::Vector::new(speed, 0.0, 0.0))
+            .build(&ground)
+            .unwrap();
+        let start = blob.centroid();
+        let mut pipeline = FrfPipeline::new();
+        run(&mut pipeline, &mut blob, &ground, 1.0 / 60.0, 180);
+        let after = blob.centroid() - start;
+        (
+            after,
+            blob.velocities()
+                .iter()
+                .map(|u| u.length())
+                .fold(0.0, f32::max),
+        )
+    };
+    let (moving, _) = travel(v);
+    let (resting, _) = travel(0.0);
+    let nu = 72.0 / 1440.0;
+    let coast = v * h0 * h0 / (3.0 * nu);
+    eprintln!(
+        "arrival at {v} m/s: centroid travelled {:.3} m ({:.3} of v T = {coast:.3} m), \
+         sideways {:.4} m; at rest {:.4} m",
+        moving.x,
+        moving.x / coast,
+        moving.z.abs(),
+        resting.x.hypot(resting.z)
+    );
+    assert!(
+        moving.x > 0.6 * coast && moving.x < 1.05 * coast,
+        "{moving:?}"
+    );
+    assert!(moving.z.abs() < 0.01);
+    assert!(resting.x.hypot(resting.z) < 0.01, "{resting:?}");
+}
+
+/// Two caps of honey on flat ground meeting head on at 2 m/s each, every frame each stepped
+/// against the other's points from before the frame (`FrfPipeline::step_among`): the other
+/// blob's fluid raises the common free surface, whose slope pushes each back, and points
+/// closer than half a support radius meet inelastically. Along the line of the collision no
+/// point of either may get further past the meeting plane than half the support radius (the
+/// contact's reach, about 1.5 spacings); stepped alone, they pass through each other by
+/// metres.
+#[test]
+fn two_calibrated_blobs_meeting_do_not_pass_through_each_other() {
+    let ground = ParrySurface::heightfield(frf::terrain::flat(40.0, 40.0, 0.0).unwrap());
+    let make = |x: f32, u: f32| {
+        BlobBuilder::new(Arc::new(cap(201)))
+            .params(FluidParams::preset(Material::Honey))
+            .position(frf::Vector::new(x, 0.0, 0.0))
+            .velocity(frf::Vector::new(u, 0.0, 0.0))
+            .build(&ground)
+            .unwrap()
+    };
+    let meet = |together: bool| {
+        let (mut a, mut b) = (make(-1.3, 2.0), make(1.3, -2.0));
+        let (mut pa, mut pb) = (FrfPipeline::new(), FrfPipeline::new());
+        let mut deepest: f32 = 0.0;
+        for _ in 0..120 {
+            let (qa, qb) = (a.control_points().to_vec(), b.control_points().to_vec());
+            let (va, vb) = (a.velocities().to_vec(), b.velocities().to_vec());
+            let (oa, ob): (&[frf::Vector], &[frf::Vector]) =
+                if together { (&qb, &qa) } else { (&[], &[]) };
+            pa.step_among(&mut a, &ground, gravity(), 1.0 / 60.0, oa, &vb);
+            pb.step_among(&mut b, &ground, gravity(), 1.0 / 60.0, ob, &va);
+            // Along the line of the collision: off it, either may flow round the other.
+            let near = |p: &&frf::Vector| p.z.abs() < 0.5;
+            let past_a = a.control_points().iter().filter(near).map(|p| p.x);
+            let past_a = past_a.fold(f32::MIN, f32::max);
+            let past_b = b.control_points().iter().filter(near).map(|p| -p.x);
+            let past_b = past_b.fold(f32::MIN, f32::max);
+            deepest = deepest.max(past_a).max(past_b);
+        }
+        assert_finite(&a);
+        assert_finite(&b);
+        let support = a.calibrated().unwrap().support_radius();
+        (deepest, support, a.centroid().x, b.centroid().x)
+    };
+    let (deepest, support, ca, cb) = meet(true);
+    let (alone, _, _, _) = meet(false);
+    eprintln!(
+        "two blobs meeting: deepest point {deepest:.3} m past the meeting plane (support radius \
+         {support:.3} m), centroids at {ca:.3} and {cb:.3} m; without each other {alone:.3} m"
+    );
+    assert!(deepest < 0.5 * support, "{deepest} m past the plane");
+    assert!(ca < 0.0 && cb > 0.0);
+    assert!(alone > 1.0, "the control run should pass through: {alone}");
+}
