@@ -150,3 +150,42 @@ fn two_calibrated_blobs_meeting_do_not_pass_through_each_other() {
     assert!(ca < 0.0 && cb > 0.0);
     assert!(alone > 1.0, "the control run should pass through: {alone}");
 }
+
+/// What a prop's drag does to the fluid (the rapier layer's reaction, through
+/// `Blob::add_velocity`) is kept in the layer's momentum and taken by the viscous friction
+/// over `T = h^2 / (3 nu)`: a 1 m/s kick given to every point of a golden syrup sheet 0.2 m
+/// thick (T = 0.27 s) leaves its middle at `T / (T + dt)` of it after one 1/60 s frame (the
+/// implicit friction step: 0.94), and under a twentieth of it after 1 s (`e^(-1 / T)` = 0.024).
+#[test]
+fn a_velocity_given_to_the_fluid_decays_over_the_viscous_time() {
+    let ground = ParrySurface::heightfield(frf::terrain::flat(40.0, 40.0, 0.0).unwrap());
+    let mut blob = BlobBuilder::new(Arc::new(sheet(3.0, 3.0, 0.1, 0.2)))
+        .params(FluidParams::preset(Material::GoldenSyrup))
+        .position(frf::Vector::new(-1.5, 0.0, -1.5))
+        .build(&ground)
+        .unwrap();
+    let centre = blob.mean_point();
+    let middle: Vec<usize> = (0..blob.len())
+        .filter(|&i| (blob.control_points()[i] - centre).length() < 0.7)
+        .collect();
+    for i in 0..blob.len() {
+        blob.add_velocity(i, frf::Vector::X);
+    }
+    let mean_x =
+        |b: &Blob| middle.iter().map(|&i| b.velocities()[i].x).sum::<f32>() / middle.len() as f32;
+    let mut pipeline = FrfPipeline::new();
+    run(&mut pipeline, &mut blob, &ground, 1.0 / 60.0, 1);
+    let h = 0.2f32;
+    let t = h * h / (3.0 * 72.0 / 1440.0);
+    let after_one = mean_x(&blob);
+    let want = t / (t + 1.0 / 60.0);
+    run(&mut pipeline, &mut blob, &ground, 1.0 / 60.0, 59);
+    let after_second = mean_x(&blob);
+    eprintln!(
+        "kick of 1 m/s: middle at {after_one:.4} m/s after a frame (T / (T + dt) = {want:.4}), \
+         {after_second:.4} m/s after 1 s (e^(-1/T) = {:.4})",
+        (-1.0 / t).exp()
+    );
+    assert!((after_one / want - 1.0).abs() < 0.03, "{after_one}");
+    assert!(after_second.abs() < 0.05, "{after_second}");
+}
