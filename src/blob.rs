@@ -391,9 +391,14 @@ impl Blob {
         self.centroid
     }
 
-    /// The distance at which the repulsion falls to zero, m.
+    /// The distance at which the repulsion falls to zero, m: how near another blob's points
+    /// must come to act on this one's. In the calibrated model, the kernel's support radius
+    /// (the reach of the common free surface between blobs).
     pub fn zero_repulsion_distance(&self) -> Real {
-        self.d_zero
+        match &self.calibrated {
+            Some(c) if c.support_radius() > 0.0 => c.support_radius(),
+            _ => self.d_zero,
+        }
     }
 
     /// The largest stable internal step of this blob's repulsion, s.

@@ -1,5 +1,6 @@
-//! The velocity law of the calibrated model: a thin viscous layer, overdamped (lubrication
-//! theory), with Hulme's factor for a yield stress, and its explicit stability bound.
+//! The velocity law of the calibrated model: a thin viscous layer (lubrication theory), with
+//! Hulme's factor for a yield stress and the layer's momentum relaxing to it over the viscous
+//! time, and the stability bounds of the step.
 //!
 //! A layer of thickness h on ground of unit normal n, under gravity g, is driven by the
 //! acceleration
@@ -23,6 +24,13 @@
 //! (the unyielded plug rides on a sheared layer `h - h_c`). F falls smoothly to 0 with zero
 //! slope at `h = h_c`, so the fluid slows continuously to rest: an on/off rule chatters and
 //! stops too thin (the prototype: 13 %).
+//!
+//! The film law is the layer's steady state. Its depth-averaged momentum equation, with the
+//! basal stress of the parabolic profile `3 mu u / h`, is `du/dt = a F - 3 nu u / h^2`: the
+//! velocity relaxes to the film law's over the viscous time `T = h^2 / (3 nu)` ([`relax`]).
+//! A layer thinner than a few centimetres (or a lava) has T far below a frame and is at the
+//! film speed at once; a fresh half-metre blob of honey has T = 6 s, and is a dam break
+//! rather than a film.
 
 use crate::math::{Real, Vector};
 

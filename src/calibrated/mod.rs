@@ -12,24 +12,30 @@
 //! 2. **Thickness** (`thickness.rs`): `h_i` from the shares by a Shepard-normalised Wendland C2
 //!    kernel estimate with a support radius `H = 3 sqrt(median(v_i/h_i))` recomputed every
 //!    sub-step, distances measured in the surface.
-//! 3. **Velocity** (`flow.rs`): overdamped, the viscous film law `u = a h^2 / (3 nu)` with
-//!    `a = g sin(theta)` along the slope `- g cos(theta) grad h` (the free surface's slope,
-//!    which spreads a blob on flat ground), slowed by Hulme's yield factor and zero below the
-//!    yield thickness `h_c = tau_y / (rho |a|)`; then each point moves with the fluid's
-//!    volume-weighted mean velocity within its kernel (XSPH), so neighbours do not overtake.
-//! 4. **Time step**: explicit sub-steps no longer than the stability bound
-//!    `0.1 H^2 3 nu / (g cos(theta) h_max^3)` (less where a yield stress holds the fluid; and
-//!    two more, see `flow.rs`), as many as a frame needs up to `max_substeps`; the points move,
-//!    stop at walls and obstacles (giving them the push of the fluid column), fall over edges,
-//!    and are put back on the ground.
+//! 3. **Velocity** (`flow.rs`): the layer's depth-averaged momentum relaxing, over the viscous
+//!    time `T = h^2 / (3 nu)` (the friction taken implicitly), to the viscous film law
+//!    `u = a h^2 / (3 nu)` with `a = g sin(theta)` along the slope `- g cos(theta) grad h`
+//!    (the free surface's slope, which spreads a blob on flat ground; other blobs' fluid adds
+//!    to it), slowed by Hulme's yield factor and zero below the yield thickness
+//!    `h_c = tau_y / (rho |a|)`. Thin layers are at the film speed at once (lubrication
+//!    theory); thick runny ones keep their momentum for about T (a blob's arrival velocity, a
+//!    prop's drag). The points move with the fluid's volume-weighted mean velocity within
+//!    their kernel (XSPH), so neighbours do not overtake.
+//! 4. **Time step**: sub-steps no longer than the exact stability limit of that scheme for the
+//!    kernel's shortest thickness wave (`flow::wave_step`: the diffusion bound
+//!    `0.1 H^2 3 nu / (g cos(theta) h^3)` where T is short, growing to the wave bound
+//!    `0.45 H / sqrt(g cos(theta) h)` where T is long), and than two motion bounds, as many as
+//!    a frame needs up to `max_substeps`; the points move, stop at walls and obstacles (giving
+//!    them the push of the fluid column), fall over edges, and are put back on the ground.
 //! 5. **SV**: `V_i = P_i + h_i N_i`, blended from the rest thickness over the first
 //!    quarter-second (the kernel's thickness differs from the rest mesh's, whose rim is
 //!    zero), and rescaled to enclose the shares' volume when `volume_correction` is on.
 //!
 //! See `docs/CALIBRATED.md` for the validation against closed-form results (Huppert's
-//! spreading law, the film law, Bingham stopping, Stokes sinking), the cost in sub-steps and
-//! the limits (no inertia, so runny fluids thicker than a few centimetres are outside the law;
-//! other blobs are ignored; the fluid does not feel the props' drag back).
+//! spreading law, the film law, Bingham stopping, Stokes sinking, the momentum's decay), the
+//! cost in sub-steps and the limits (inertia to first order only: no advection of momentum,
+//! so runny fluids thicker than a few centimetres are approximate; blobs meeting do not
+//! merge).
 
 mod flow;
 mod neighbours;
@@ -137,7 +143,8 @@ impl CalibratedState {
     }
 
     /// The largest Reynolds number `|u| h / nu` at the last sub-step. Lubrication theory holds
-    /// well below 1; above, the real fluid's inertia (which the model leaves out) matters.
+    /// well below 1; above, the real fluid's inertia matters, which the model has to first
+    /// order only (the momentum relaxing to the film law over `h^2 / (3 nu)`, not advected).
     pub fn reynolds_number(&self) -> Real {
         self.reynolds
     }
@@ -353,8 +360,9 @@ pub(crate) fn step(
     if st.reynolds > REYNOLDS_LIMIT && !st.warned {
         st.warned = true;
         log::info!(
-            "frf: calibrated blob at Reynolds number {:.2e} (u h / nu): inertia, which \
-             lubrication theory leaves out, matters here",
+            "frf: calibrated blob at Reynolds number {:.2e} (u h / nu): inertia matters \
+             here, and the model has it to first order only (the layer's momentum relaxing \
+             to the film law, no advection of momentum)",
             st.reynolds
         );
     }
