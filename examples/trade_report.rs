@@ -993,7 +993,7 @@ fn point_thickness(blob: &Blob) -> Vec<Real> {
 fn second_moment_radius(blob: &Blob) -> f64 {
     let v = point_volumes(blob);
     let total: f64 = v.iter().sum();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return f64::NAN;
     }
     let pts = blob.control_points();

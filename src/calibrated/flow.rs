@@ -219,7 +219,7 @@ pub(crate) fn wave_step(
             continue;
         }
         let d = law.diffusivity(g_normal[i], h, drive[i]) as f64;
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             continue;
         }
         let a = 2.0 * d / (DIFFUSION_SAFETY as f64 * h2);
@@ -278,7 +278,7 @@ pub(crate) fn motion_step(
 #[inline]
 pub(crate) fn relax(law: &FilmLaw, velocity: Vector, film: Vector, h: Real, dt: Real) -> Vector {
     let t = law.relaxation_time(h);
-    if !(t > 0.0) {
+    if t.is_nan() || t <= 0.0 {
         return film;
     }
     film + (velocity - film) * (t / (t + dt))

@@ -258,8 +258,10 @@ fn us(t: Instant) -> f64 {
 /// One frame of the calibrated model: sub-steps of the layer's momentum equation until `dt` is
 /// covered, then SV. `others` are other blobs' control points near by (m, held fixed over the
 /// frame) and `others_velocity` their velocities (m/s): their fluid's free surface adds to
-/// this blob's, and the blobs meet in an inelastic contact (see `other_blobs` and `contact`). Fills `stats` (the kernel
-/// estimates count as `repulsion_us`, the moves as `slide_us`) and the pushes on obstacles.
+/// this blob's, and the blobs meet in an inelastic contact (see `other_blobs` and `contact`).
+/// Fills `stats` (the kernel estimates count as `repulsion_us`, the moves as `slide_us`) and
+/// the pushes on obstacles.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn step(
     blob: &mut Blob,
     surface: &dyn SlidingSurface,
