@@ -317,4 +317,62 @@ mod tests {
         assert!((bingham.length() / newtonian.length() - f).abs() < 1e-5);
         assert!((hulme(0.999) - 1.5e-6).abs() < 1e-6);
     }
+
+    /// The wave step's two limits: a thin layer (viscous time far below the step) gets the
+    /// film law's diffusion bound `C H^2 / D`, a thick runny one the wave bound
+    /// `sqrt(2 C) H / sqrt(g h)`; and the bound is never below the diffusion bound.
+    #[test]
+    fn the_wave_step_is_the_diffusion_bound_when_overdamped_and_the_wave_bound_when_not() {
+        let g = 9.81;
+        let support = 0.1;
+        let one = |law: &FilmLaw, h: Real| {
+            wave_step(
+                law,
+                support,
+                &[h],
+                &[g],
+                &[Vector::new(1.0, 0.0, 0.0)],
+                &[true],
+            )
+        };
+        // Basaltic lava 5 mm thick: T = 2e-5 s.
+        let lava = FilmLaw::new(1000.0, 2600.0, 0.0);
+        let h = 0.005;
+        let diffusion = DIFFUSION_SAFETY * support * support / lava.diffusivity(g, h, Vector::X);
+        assert!((one(&lava, h) / diffusion - 1.0).abs() < 1e-3);
+        // Honey 0.5 m thick: T = 6 s.
+        let honey = FilmLaw::new(19.0, 1420.0, 0.0);
+        let h = 0.5;
+        let wave = (2.0 * DIFFUSION_SAFETY).sqrt() * support / (g * h).sqrt();
+        assert!(
+            (one(&honey, h) / wave - 1.0).abs() < 0.01,
+            "{}",
+            one(&honey, h)
+        );
+        let diffusion = DIFFUSION_SAFETY * support * support / honey.diffusivity(g, h, Vector::X);
+        assert!(one(&honey, h) > 100.0 * diffusion);
+        // In the air, or with no drive, nothing limits it.
+        assert_eq!(
+            wave_step(&honey, support, &[h], &[g], &[Vector::X], &[false]),
+            Real::INFINITY
+        );
+    }
+
+    /// The implicit friction: steady at the film law's velocity, a difference decays by
+    /// `T / (T + dt)` a step, and a layer of zero thickness takes the film law's at once.
+    #[test]
+    fn the_velocity_relaxes_to_the_film_law_over_the_viscous_time() {
+        let law = FilmLaw::new(72.0, 1440.0, 0.0);
+        let film = Vector::new(0.3, 0.0, 0.0);
+        let h = 0.2;
+        let t = law.relaxation_time(h);
+        assert!((t - 0.04 / 0.15).abs() < 1e-5);
+        assert_eq!(relax(&law, film, film, h, 0.1), film);
+        let u = relax(&law, Vector::new(3.0, 0.0, 0.0), film, h, 0.1);
+        assert!(((u.x - 0.3) / 2.7 - t / (t + 0.1)).abs() < 1e-5);
+        assert_eq!(
+            relax(&law, Vector::new(3.0, 0.0, 0.0), film, 0.0, 0.1),
+            film
+        );
+    }
 }

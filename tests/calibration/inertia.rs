@@ -189,3 +189,57 @@ fn a_velocity_given_to_the_fluid_decays_over_the_viscous_time() {
     assert!((after_one / want - 1.0).abs() < 0.03, "{after_one}");
     assert!(after_second.abs() < 0.05, "{after_second}");
 }
+
+/// The sub-step bound alone (no `max_substep` cap, 0.1 s frames) keeps fresh runny blobs of
+/// 3000 points stable: the scheme's exact limit for the kernel's shortest wave
+/// (`flow::wave_step`, about `0.45 H / sqrt(g h)` for these thick layers). Every preset but the
+/// lavas, flat ground, 3 s: finite, no fold, nothing faster than Ritter's dam-break front
+/// `2 sqrt(g h0)`, and under 1 % of the sub-steps the film law's diffusion bound asks for
+/// the first frame.
+#[test]
+fn the_wave_bound_alone_keeps_runny_blobs_stable() {
+    let ground = ParrySurface::heightfield(frf::terrain::flat(40.0, 40.0, 0.0).unwrap());
+    for m in [
+        Material::Honey,
+        Material::GoldenSyrup,
+        Material::WetMud,
+        Material::PvaGlue,
+    ] {
+        let mut p = FluidParams::preset(m);
+        p.max_substep = 0.0;
+        let mut blob = BlobBuilder::new(Arc::new(cap(3000)))
+            .params(p)
+            .build(&ground)
+            .unwrap();
+        let c = blob.calibrated().unwrap();
+        let (h0, support) = (c.max_thickness(), c.support_radius());
+        // The film law's explicit diffusion bound at the start, `0.1 H^2 3 nu / (g h0^3)`.
+        let nu = blob.params().viscosity / blob.params().density;
+        let diffusion = 0.1 * support * support * 3.0 * nu / (G * h0 * h0 * h0);
+        let mut pipeline = FrfPipeline::new();
+        let (mut most, mut total, mut fastest) = (0u32, 0u32, 0.0f32);
+        for _ in 0..30 {
+            let s = pipeline.step(&mut blob, &ground, gravity(), 0.1);
+            assert_eq!(s.dropped_time, 0.0);
+            most = most.max(s.substeps);
+            total += s.substeps;
+            fastest = fastest.max(blob.max_speed());
+        }
+        assert_finite(&blob);
+        let ritter = 2.0 * (G * h0).sqrt();
+        eprintln!(
+            "{:13} 3000 points, 0.1 s frames: {total} sub-steps in 3 s, most {most} a frame \
+             (the diffusion bound: {:.0}); fastest {fastest:.3} m/s (Ritter {ritter:.2}), {} \
+             folded",
+            m.name(),
+            0.1 / diffusion,
+            folded(&blob)
+        );
+        assert!(
+            (most as f32) < 0.01 * 0.1 / diffusion,
+            "{m}: {most} sub-steps"
+        );
+        assert!(fastest < ritter, "{m}: {fastest} m/s");
+        assert_eq!(folded(&blob), 0, "{m}");
+    }
+}
