@@ -416,8 +416,19 @@ impl Blob {
         &self.status
     }
 
-    /// The kinetic energy of the control points, `sum m |H|^2 / 2`, J.
+    /// The kinetic energy of the control points, `sum m |H|^2 / 2`, J: with the model mass
+    /// `point_mass` each in the paper's model, and in the calibrated model the real mass of
+    /// each point's share, `density * v_i` (the fluid's depth-averaged kinetic energy).
     pub fn kinetic_energy(&self) -> Real {
+        if let Some(c) = &self.calibrated {
+            let density = self.params.density;
+            return 0.5
+                * c.shares()
+                    .iter()
+                    .zip(&self.velocities)
+                    .map(|(v, u)| density * v * u.length_squared())
+                    .sum::<Real>();
+        }
         0.5 * self.params.point_mass
             * self
                 .velocities

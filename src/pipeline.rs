@@ -338,6 +338,9 @@ impl FrfPipeline {
     /// away (the other blob's step takes the other half): an inelastic contact, so two blobs
     /// never pass through each other. Stepping every blob against the others' state from before
     /// any of them moved keeps the result independent of the order the blobs are stepped in.
+    /// A blob of the calibrated model takes the other points as fluid adding to its free
+    /// surface (whose slope pushes it back) and meets them in the same inelastic contact, within
+    /// its kernel's support radius (`docs/CALIBRATED.md`).
     pub fn step_among(
         &mut self,
         blob: &mut Blob,

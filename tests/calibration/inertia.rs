@@ -156,6 +156,7 @@ fn two_calibrated_blobs_meeting_do_not_pass_through_each_other() {
 /// over `T = h^2 / (3 nu)`: a 1 m/s kick given to every point of a golden syrup sheet 0.2 m
 /// thick (T = 0.27 s) leaves its middle at `T / (T + dt)` of it after one 1/60 s frame (the
 /// implicit friction step: 0.94), and under a twentieth of it after 1 s (`e^(-1 / T)` = 0.024).
+/// Right after the kick the blob's kinetic energy is the fluid's, `rho V |dv|^2 / 2`.
 #[test]
 fn a_velocity_given_to_the_fluid_decays_over_the_viscous_time() {
     let ground = ParrySurface::heightfield(frf::terrain::flat(40.0, 40.0, 0.0).unwrap());
@@ -171,6 +172,9 @@ fn a_velocity_given_to_the_fluid_decays_over_the_viscous_time() {
     for i in 0..blob.len() {
         blob.add_velocity(i, frf::Vector::X);
     }
+    // The kinetic energy is the shares' real one: M |dv|^2 / 2.
+    let mass = blob.params().density * blob.calibrated().unwrap().volume();
+    assert!((blob.kinetic_energy() / (0.5 * mass) - 1.0).abs() < 1e-3);
     let mean_x =
         |b: &Blob| middle.iter().map(|&i| b.velocities()[i].x).sum::<f32>() / middle.len() as f32;
     let mut pipeline = FrfPipeline::new();
