@@ -281,7 +281,9 @@ pub(crate) fn relax(law: &FilmLaw, velocity: Vector, film: Vector, h: Real, dt: 
     if t.is_nan() || t <= 0.0 {
         return film;
     }
-    film + (velocity - film) * (t / (t + dt))
+    // Written as a step from the old velocity: when T is long the film law's velocity `a T`
+    // is huge and `u_f + (u - u_f) T / (T + dt)` would cancel away the step `a dt` in f32.
+    velocity + (film - velocity) * (dt / (t + dt))
 }
 
 #[cfg(test)]

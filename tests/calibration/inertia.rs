@@ -247,3 +247,68 @@ fn the_wave_bound_alone_keeps_runny_blobs_stable() {
         assert_eq!(folded(&blob), 0, "{m}");
     }
 }
+
+/// A dam break (Ritter 1892): a layer of depth h0 at rest released at an edge. Whatever the
+/// shape of the wave, the fluid beyond any section where it is still at rest and h0 deep
+/// gains momentum at the rate of the hydrostatic push there, `g h0^2 / 2` per unit width
+/// (per unit density), so its first moment of volume grows as `g h0^2 t^2 / 4` (Ritter's
+/// rarefaction `h = (2 sqrt(g h0) - x/t)^2 / (9 g)` has exactly that). A sheet 6 m square
+/// and 0.2 m thick of a water-thin fluid (1 mPa s: viscous time far beyond the run) is
+/// released on flat ground; over 0.2-0.8 s, before the waves from the far edge and the
+/// corners reach it, the half of its middle strip (|z| < 1 m) towards one edge must move its
+/// volume out at that rate within 10 %, and its front must run out ahead of the rarefaction
+/// (Ritter's front: `2 sqrt(g h0)`, 2.8 m/s; the kernel's front, thin and blurred, is slower).
+#[test]
+fn a_thin_layer_breaks_like_a_dam() {
+    let ground = ParrySurface::heightfield(frf::terrain::flat(40.0, 40.0, 0.0).unwrap());
+    let h0 = 0.2f32;
+    let mut p = FluidParams::preset(Material::Honey);
+    p.viscosity = 1e-3;
+    p.density = 1000.0;
+    let mut blob = BlobBuilder::new(Arc::new(sheet(6.0, 6.0, 0.1, h0)))
+        .params(p)
+        .position(frf::Vector::new(-3.0, 0.0, -3.0))
+        .build(&ground)
+        .unwrap();
+    let start = blob.control_points().to_vec();
+    let edge = start.iter().map(|q| q.x).fold(f32::MIN, f32::max);
+    let mid_z = blob.mean_point().z;
+    let half: Vec<usize> = (0..start.len())
+        .filter(|&i| start[i].x > edge - 3.0 && (start[i].z - mid_z).abs() < 1.0)
+        .collect();
+    let width = 2.0;
+    let moment = |b: &Blob| {
+        let v = b.calibrated().unwrap().shares();
+        half.iter()
+            .map(|&i| v[i] as f64 * (b.control_points()[i].x - start[i].x) as f64)
+            .sum::<f64>()
+            / width
+    };
+    let mut pipeline = FrfPipeline::new();
+    let mut samples = Vec::new();
+    for f in 1..=48 {
+        run(&mut pipeline, &mut blob, &ground, 1.0 / 60.0, 1);
+        if f >= 12 {
+            samples.push((blob.time().powi(2), moment(&blob)));
+        }
+    }
+    let (rate, _) = fit_line(&samples);
+    let want = (G * h0 * h0 / 4.0) as f64;
+    let front = blob
+        .control_points()
+        .iter()
+        .map(|q| q.x)
+        .fold(f32::MIN, f32::max)
+        - edge;
+    let t = blob.time() as f32;
+    let c = (G * h0).sqrt();
+    eprintln!(
+        "dam break: first moment {rate:.5} t^2 m^3/m, g h0^2 / 4 = {want:.5} ({:+.1} %); front \
+         {front:.3} m out after {t:.2} s (Ritter {:.3} m), rarefaction {:.3} m back",
+        100.0 * (rate / want - 1.0),
+        2.0 * c * t,
+        c * t
+    );
+    assert!((rate / want - 1.0).abs() < 0.1, "{rate} vs {want}");
+    assert!(front > c * t && front < 2.0 * c * t, "front {front} m");
+}
