@@ -391,9 +391,14 @@ impl Blob {
         self.centroid
     }
 
-    /// The distance at which the repulsion falls to zero, m.
+    /// The distance at which the repulsion falls to zero, m: how near another blob's points
+    /// must come to act on this one's. In the calibrated model, the kernel's support radius
+    /// (the reach of the common free surface between blobs).
     pub fn zero_repulsion_distance(&self) -> Real {
-        self.d_zero
+        match &self.calibrated {
+            Some(c) if c.support_radius() > 0.0 => c.support_radius(),
+            _ => self.d_zero,
+        }
     }
 
     /// The largest stable internal step of this blob's repulsion, s.
@@ -411,8 +416,19 @@ impl Blob {
         &self.status
     }
 
-    /// The kinetic energy of the control points, `sum m |H|^2 / 2`, J.
+    /// The kinetic energy of the control points, `sum m |H|^2 / 2`, J: with the model mass
+    /// `point_mass` each in the paper's model, and in the calibrated model the real mass of
+    /// each point's share, `density * v_i` (the fluid's depth-averaged kinetic energy).
     pub fn kinetic_energy(&self) -> Real {
+        if let Some(c) = &self.calibrated {
+            let density = self.params.density;
+            return 0.5
+                * c.shares()
+                    .iter()
+                    .zip(&self.velocities)
+                    .map(|(v, u)| density * v * u.length_squared())
+                    .sum::<Real>();
+        }
         0.5 * self.params.point_mass
             * self
                 .velocities

@@ -338,6 +338,9 @@ impl FrfPipeline {
     /// away (the other blob's step takes the other half): an inelastic contact, so two blobs
     /// never pass through each other. Stepping every blob against the others' state from before
     /// any of them moved keeps the result independent of the order the blobs are stepped in.
+    /// A blob of the calibrated model takes the other points as fluid adding to its free
+    /// surface (whose slope pushes it back) and meets them in the same inelastic contact, within
+    /// its kernel's support radius (`docs/CALIBRATED.md`).
     pub fn step_among(
         &mut self,
         blob: &mut Blob,
@@ -348,9 +351,20 @@ impl FrfPipeline {
         others_velocity: &[Vector],
     ) -> &StepStats {
         if blob.params.model == crate::params::ModelKind::Calibrated {
-            // The calibrated model (src/calibrated): lubrication theory on the same points.
+            // The calibrated model (src/calibrated): lubrication theory on the same points; the
+            // other blobs' points add their fluid to the free surface, and meet this blob's in
+            // the same inelastic contact.
             let (stats, impulses) = (&mut self.stats, &mut self.impulses);
-            crate::calibrated::step(blob, surface, gravity, dt, stats, impulses);
+            crate::calibrated::step(
+                blob,
+                surface,
+                gravity,
+                dt,
+                others,
+                others_velocity,
+                stats,
+                impulses,
+            );
             return &self.stats;
         }
         self.run::<dyn SlidingSurface, Serial>(blob, surface, gravity, dt, others, others_velocity)

@@ -1,5 +1,6 @@
-//! The velocity law of the calibrated model: a thin viscous layer, overdamped (lubrication
-//! theory), with Hulme's factor for a yield stress, and its explicit stability bound.
+//! The velocity law of the calibrated model: a thin viscous layer (lubrication theory), with
+//! Hulme's factor for a yield stress and the layer's momentum relaxing to it over the viscous
+//! time, and the stability bounds of the step.
 //!
 //! A layer of thickness h on ground of unit normal n, under gravity g, is driven by the
 //! acceleration
@@ -23,6 +24,13 @@
 //! (the unyielded plug rides on a sheared layer `h - h_c`). F falls smoothly to 0 with zero
 //! slope at `h = h_c`, so the fluid slows continuously to rest: an on/off rule chatters and
 //! stops too thin (the prototype: 13 %).
+//!
+//! The film law is the layer's steady state. Its depth-averaged momentum equation, with the
+//! basal stress of the parabolic profile `3 mu u / h`, is `du/dt = a F - 3 nu u / h^2`: the
+//! velocity relaxes to the film law's over the viscous time `T = h^2 / (3 nu)` ([`relax`]).
+//! A layer thinner than a few centimetres (or a lava) has T far below a frame and is at the
+//! film speed at once; a fresh half-metre blob of honey has T = 6 s, and is a dam break
+//! rather than a film.
 
 use crate::math::{Real, Vector};
 
@@ -116,6 +124,19 @@ impl FilmLaw {
     }
 }
 
+impl FilmLaw {
+    /// The viscous time `T = h^2 / (3 nu)`, s: how long a layer of thickness `h` (m) keeps a
+    /// velocity that differs from the film law's.
+    #[inline]
+    pub(crate) fn relaxation_time(&self, h: Real) -> Real {
+        if h > 0.0 {
+            h * h / (3.0 * self.nu)
+        } else {
+            0.0
+        }
+    }
+}
+
 /// How far each point's velocity is blended towards the fluid's mean velocity around it.
 pub(crate) const VELOCITY_BLEND: Real = 1.0;
 
@@ -169,20 +190,53 @@ pub(crate) fn smooth_velocities(
     }
 }
 
-/// The largest explicit sub-step for the whole blob, s:
-/// - diffusion: `C H^2 / D_max`, i.e. `C H^2 3 nu / (g cos(theta) h^3)` at the worst point
-///   (the model page's bound, C = 0.1), less where a yield stress holds the fluid;
-/// - no point moves more than half a support radius;
-/// - no two neighbours' distance changes by more than a fifth of it.
+/// The largest sub-step the thickness waves allow, s: the smallest over the points on the
+/// ground of
 ///
-/// Points in the air (falling freely, integrated exactly) do not count.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn stable_step(
+/// `dt = (1 + sqrt(1 + 4 A T)) / A`, `A = 2 D / (C H^2)`, `T = h^2 / (3 nu)`,
+///
+/// with D the layer's diffusivity ([`FilmLaw::diffusivity`]) and C = 0.1. It is the exact
+/// stability limit of the step's scheme (the velocity relaxing to the film law's over the
+/// viscous time T, the friction taken implicitly, then the points moved) for a thickness
+/// wave of the kernel's shortest resolved length: with `w^2 = 2 g_n h / (C H^2)`,
+/// `w^2 dt^2 <= 4 + 2 dt / T`. Overdamped (`T` short against the step) it is the diffusion
+/// bound `C H^2 / D` of the film law alone (the model page's); inertial (T long, a runny fluid
+/// thicker than a few centimetres) it grows to the wave bound `sqrt(2 C) H / sqrt(g_n h)`,
+/// which is what lets honey, mud and glue step 1/60 s frames at 3000 points.
+pub(crate) fn wave_step(
     law: &FilmLaw,
     support: Real,
     thickness: &[Real],
     g_normal: &[Real],
     drive: &[Vector],
+    on_ground: &[bool],
+) -> Real {
+    let mut best = f64::INFINITY;
+    let h2 = (support as f64) * (support as f64);
+    for i in 0..thickness.len() {
+        let h = thickness[i];
+        if !(on_ground[i] && h > 0.0) {
+            continue;
+        }
+        let d = law.diffusivity(g_normal[i], h, drive[i]) as f64;
+        if d.is_nan() || d <= 0.0 {
+            continue;
+        }
+        let a = 2.0 * d / (DIFFUSION_SAFETY as f64 * h2);
+        let t = law.relaxation_time(h) as f64;
+        best = best.min((1.0 + (1.0 + 4.0 * a * t).sqrt()) / a);
+    }
+    best as Real
+}
+
+/// The largest sub-step the points' motion allows, s (Lagrangian bounds on the velocities the
+/// step will move them with):
+/// - no point moves more than half a support radius;
+/// - no two neighbours' distance changes by more than a fifth of it.
+///
+/// Points in the air (falling freely, integrated exactly) do not count.
+pub(crate) fn motion_step(
+    support: Real,
     velocity: &[Vector],
     on_ground: &[bool],
     pairs: &[super::neighbours::Pair],
@@ -200,25 +254,36 @@ pub(crate) fn stable_step(
     } else {
         Real::INFINITY
     };
-    let mut d_max: Real = 0.0;
     let mut u_max: Real = 0.0;
-    for i in 0..thickness.len() {
-        if on_ground[i] && thickness[i] > 0.0 {
-            d_max = d_max.max(law.diffusivity(g_normal[i], thickness[i], drive[i]));
-            u_max = u_max.max(velocity[i].length_squared());
+    for (u, g) in velocity.iter().zip(on_ground) {
+        if *g {
+            u_max = u_max.max(u.length_squared());
         }
     }
-    let diffusion = if d_max > 0.0 {
-        DIFFUSION_SAFETY * support * support / d_max
-    } else {
-        Real::INFINITY
-    };
     let moving = if u_max > 0.0 {
         MOVE_FRACTION * support / u_max.sqrt()
     } else {
         Real::INFINITY
     };
-    diffusion.min(moving).min(deform)
+    moving.min(deform)
+}
+
+/// The depth-averaged velocity after a sub-step of `dt` s: the momentum equation of the layer,
+/// `du/dt = a F - 3 nu u / h^2 = (u_f - u) / T`, with `u_f` the film law's velocity (Hulme's
+/// factor included) and `T = h^2 / (3 nu)` the viscous time, the friction taken implicitly:
+/// `u' = u_f + (u - u_f) T / (T + dt)`. Thin or very viscous layers (T short against dt) take
+/// the film law's velocity at once (the overdamped limit, lubrication theory); thick runny ones
+/// keep their momentum for about T: the first-order inertia correction, which also carries a
+/// blob's arrival velocity.
+#[inline]
+pub(crate) fn relax(law: &FilmLaw, velocity: Vector, film: Vector, h: Real, dt: Real) -> Vector {
+    let t = law.relaxation_time(h);
+    if t.is_nan() || t <= 0.0 {
+        return film;
+    }
+    // Written as a step from the old velocity: when T is long the film law's velocity `a T`
+    // is huge and `u_f + (u - u_f) T / (T + dt)` would cancel away the step `a dt` in f32.
+    velocity + (film - velocity) * (dt / (t + dt))
 }
 
 #[cfg(test)]
@@ -253,5 +318,63 @@ mod tests {
         let f = 1.0 - 0.75 + 0.0625;
         assert!((bingham.length() / newtonian.length() - f).abs() < 1e-5);
         assert!((hulme(0.999) - 1.5e-6).abs() < 1e-6);
+    }
+
+    /// The wave step's two limits: a thin layer (viscous time far below the step) gets the
+    /// film law's diffusion bound `C H^2 / D`, a thick runny one the wave bound
+    /// `sqrt(2 C) H / sqrt(g h)`; and the bound is never below the diffusion bound.
+    #[test]
+    fn the_wave_step_is_the_diffusion_bound_when_overdamped_and_the_wave_bound_when_not() {
+        let g = 9.81;
+        let support = 0.1;
+        let one = |law: &FilmLaw, h: Real| {
+            wave_step(
+                law,
+                support,
+                &[h],
+                &[g],
+                &[Vector::new(1.0, 0.0, 0.0)],
+                &[true],
+            )
+        };
+        // Basaltic lava 5 mm thick: T = 2e-5 s.
+        let lava = FilmLaw::new(1000.0, 2600.0, 0.0);
+        let h = 0.005;
+        let diffusion = DIFFUSION_SAFETY * support * support / lava.diffusivity(g, h, Vector::X);
+        assert!((one(&lava, h) / diffusion - 1.0).abs() < 1e-3);
+        // Honey 0.5 m thick: T = 6 s.
+        let honey = FilmLaw::new(19.0, 1420.0, 0.0);
+        let h = 0.5;
+        let wave = (2.0 * DIFFUSION_SAFETY).sqrt() * support / (g * h).sqrt();
+        assert!(
+            (one(&honey, h) / wave - 1.0).abs() < 0.01,
+            "{}",
+            one(&honey, h)
+        );
+        let diffusion = DIFFUSION_SAFETY * support * support / honey.diffusivity(g, h, Vector::X);
+        assert!(one(&honey, h) > 100.0 * diffusion);
+        // In the air, or with no drive, nothing limits it.
+        assert_eq!(
+            wave_step(&honey, support, &[h], &[g], &[Vector::X], &[false]),
+            Real::INFINITY
+        );
+    }
+
+    /// The implicit friction: steady at the film law's velocity, a difference decays by
+    /// `T / (T + dt)` a step, and a layer of zero thickness takes the film law's at once.
+    #[test]
+    fn the_velocity_relaxes_to_the_film_law_over_the_viscous_time() {
+        let law = FilmLaw::new(72.0, 1440.0, 0.0);
+        let film = Vector::new(0.3, 0.0, 0.0);
+        let h = 0.2;
+        let t = law.relaxation_time(h);
+        assert!((t - 0.04 / 0.15).abs() < 1e-5);
+        assert_eq!(relax(&law, film, film, h, 0.1), film);
+        let u = relax(&law, Vector::new(3.0, 0.0, 0.0), film, h, 0.1);
+        assert!(((u.x - 0.3) / 2.7 - t / (t + 0.1)).abs() < 1e-5);
+        assert_eq!(
+            relax(&law, Vector::new(3.0, 0.0, 0.0), film, 0.0, 0.1),
+            film
+        );
     }
 }
