@@ -437,6 +437,18 @@ impl Blob {
                 .sum::<Real>()
     }
 
+    /// The real mass control point `i` stands for, kg: `density` times its volume share in
+    /// the calibrated model, `density * rest volume / len()` (an even share) in the paper's,
+    /// whose `point_mass` is only a model constant. What a prop's push or drag reaction on the
+    /// point is divided by.
+    pub fn point_mass(&self, i: usize) -> Real {
+        let density = self.params.density;
+        match &self.calibrated {
+            Some(c) => density * c.shares()[i],
+            None => density * self.rest.volume() / self.points.len().max(1) as Real,
+        }
+    }
+
     /// The fastest control point's speed, m/s.
     pub fn max_speed(&self) -> Real {
         self.velocities

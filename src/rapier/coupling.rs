@@ -167,8 +167,6 @@ pub(crate) struct DragPart {
     pub rate: Real,
     /// The fluid's velocity there, m/s.
     pub fluid_velocity: Vector,
-    /// The mass of one control point of the blob, kg.
-    pub point_mass: Real,
 }
 
 /// Everything the fluid does to one body over a step, summed over its colliders and blobs.

@@ -377,8 +377,10 @@ impl FluidPipeline {
                 else {
                     continue;
                 };
+                // Each point by the mass it stands for, so the fluid gets exactly the momentum
+                // the prop lost (the calibrated model's shares differ point to point).
                 for &(i, weight) in &part.points {
-                    blob.add_velocity(i, -impulse * (weight / part.point_mass));
+                    blob.add_velocity(i, -impulse * (weight / blob.point_mass(i)));
                 }
             }
         }
@@ -467,7 +469,6 @@ impl FluidPipeline {
                 continue;
             }
             let (density, viscosity) = (blob.params().density, blob.params().viscosity);
-            let point_mass = density * blob.rest().volume() / blob.len() as Real;
             for h in props {
                 let Some(co) = world.colliders.get(h) else {
                     continue;
@@ -520,7 +521,6 @@ impl FluidPipeline {
                     points: imm.points,
                     rate,
                     fluid_velocity: imm.fluid_velocity,
-                    point_mass,
                 });
                 let f = &mut forces[k];
                 f.displaced_volume += imm.volume;
