@@ -18,7 +18,7 @@
 //! 1 m^3 lava-like drop on flat ground and down 30 degrees, FRF through `frf::rapier` and
 //! salva's DFSPH at a comparable surface resolution, in this same process: both costs per
 //! simulated second, their ratio, whether each stayed stable (and what salva needed), and
-//! both run-outs and footprints (`--no-salva` skips it).
+//! both run-outs and footprints (`--no-salva` skips it, `--salva-only` runs only it).
 //!
 //! Between the two, the calibrated mode's section (`--no-calibrated` skips it): the closed-form
 //! references (Huppert's spreading radius, the film law's sheet speed, Bingham's stopping
@@ -1315,6 +1315,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let smoke = args.iter().any(|a| a == "--smoke");
     let salva = !args.iter().any(|a| a == "--no-salva");
+    if args.iter().any(|a| a == "--salva-only") {
+        // Only the side by side with salva3d (a minute or two, not the whole report).
+        let mut table = String::new();
+        salva_section(smoke, &mut table);
+        print!("{table}");
+        return Ok(());
+    }
     let calibrated = !args.iter().any(|a| a == "--no-calibrated");
     let out_dir = args
         .iter()
