@@ -55,6 +55,8 @@ struct Ground<'a> {
     /// shape is inside the leaf's box.
     covered: bool,
     shape: Local<'a>,
+    /// The collider's shape itself, for the planar test.
+    whole: &'a dyn Shape,
 }
 
 /// A ground shape, with the cuboid (a game's flat ground) cast by hand.
@@ -139,6 +141,7 @@ impl<'a> QuerySurface<'a> {
                 local_inv: Vector::ONE / (inverse * DOWN_RAY),
                 unrotated: pose.rotation == Rotation::IDENTITY,
                 shape,
+                whole: co.shape(),
             });
         }
         let obstacles_near = self.obstacles.is_some_and(|q| {
@@ -421,6 +424,29 @@ impl SlidingSurface for QuerySurface<'_> {
             normal = -normal;
         }
         crate::math::is_finite(point).then_some(SurfaceHit { point, normal })
+    }
+
+    fn planar_below(&self, origin: Vector, max_dist: Real, radius: Real) -> Option<SurfaceHit> {
+        // Only where every ray over the disc is cast on one collider's shape, by the shape's
+        // own arithmetic (see `ground_ray`): then the shape's planar test holds for them.
+        let region = self.region.as_ref()?;
+        let [only] = region.grounds.as_slice() else {
+            return None;
+        };
+        let reach = Vector::new(radius, 0.0, radius).abs()
+            + Vector::splat(RAY_BOX_SLACK + 1e-4 * (1.0 + max_dist.abs()));
+        let (lo, hi) = (origin - reach - UP * max_dist.abs(), origin + reach);
+        let inside = max_dist.is_finite()
+            && crate::math::is_finite(lo)
+            && crate::math::is_finite(hi)
+            && lo.cmpge(region.lo).all()
+            && hi.cmple(region.hi).all();
+        if !(inside && only.covered) {
+            return None;
+        }
+        let hit = self.cast_down(origin, max_dist)?;
+        crate::surface::planar_on_shape(only.whole, &only.pose, origin, max_dist, radius, &hit)
+            .then_some(hit)
     }
 
     fn obstacle(&self, from: Vector, to: Vector) -> Option<ObstacleHit> {
