@@ -127,11 +127,8 @@ impl<'a> QuerySurface<'a> {
             };
             let pose = *co.position();
             let inverse = pose.rotation.inverse();
-            let (leaf, own) = (node.aabb(), co.compute_aabb());
-            let scale = leaf.mins.abs().max(leaf.maxs.abs()).max_element();
-            let margin = Vector::splat(ENTRY_GUARD + ENTRY_GUARD * scale);
-            let covered = (leaf.mins + margin).cmple(own.mins).all()
-                && (leaf.maxs - margin).cmpge(own.maxs).all();
+            let leaf = node.aabb();
+            let covered = covers(&leaf, co);
             grounds.push(Ground {
                 leaf,
                 covered,
@@ -267,6 +264,15 @@ impl Ground<'_> {
         };
         Some((toi, normal))
     }
+}
+
+/// Whether a collider's broad-phase box `leaf` holds its shape's own box with
+/// [`ENTRY_GUARD`] to spare: then any hit on the shape is inside the box.
+fn covers(leaf: &Aabb, co: &rapier3d::prelude::Collider) -> bool {
+    let own = co.compute_aabb();
+    let scale = leaf.mins.abs().max(leaf.maxs.abs()).max_element();
+    let margin = Vector::splat(ENTRY_GUARD + ENTRY_GUARD * scale);
+    (leaf.mins + margin).cmple(own.mins).all() && (leaf.maxs - margin).cmpge(own.maxs).all()
 }
 
 /// A margin, m (and per metre of ray), far above the rounding of a hit's time or of a box's
@@ -427,26 +433,50 @@ impl SlidingSurface for QuerySurface<'_> {
     }
 
     fn planar_below(&self, origin: Vector, max_dist: Real, radius: Real) -> Option<SurfaceHit> {
-        // Only where every ray over the disc is cast on one collider's shape, by the shape's
-        // own arithmetic (see `ground_ray`): then the shape's planar test holds for them.
-        let region = self.region.as_ref()?;
-        let [only] = region.grounds.as_slice() else {
-            return None;
-        };
+        // Every ray over the disc stays in this column; any collider it can meet has a
+        // broad-phase box meeting the column. With exactly one such ground collider, whose
+        // box covers its shape (so the pipeline keeps every hit on it), the rays' hits are
+        // that shape's, and the shape's planar test holds for them. The same rule, focused
+        // or not, so that a focused run stays the unfocused one to the bit.
         let reach = Vector::new(radius, 0.0, radius).abs()
-            + Vector::splat(RAY_BOX_SLACK + 1e-4 * (1.0 + max_dist.abs()));
+            + Vector::splat(RAY_BOX_SLACK + ENTRY_GUARD * (1.0 + max_dist.abs()));
         let (lo, hi) = (origin - reach - UP * max_dist.abs(), origin + reach);
-        let inside = max_dist.is_finite()
+        let valid = max_dist.is_finite()
+            && radius.is_finite()
             && crate::math::is_finite(lo)
-            && crate::math::is_finite(hi)
-            && lo.cmpge(region.lo).all()
-            && hi.cmple(region.hi).all();
-        if !(inside && only.covered) {
+            && crate::math::is_finite(hi);
+        if !valid {
             return None;
         }
+        let column = Aabb::new(lo, hi);
+        let focused = self
+            .region
+            .as_ref()
+            .filter(|r| lo.cmpge(r.lo).all() && hi.cmple(r.hi).all());
+        let (shape, pose) = if let Some(region) = focused {
+            let mut near = region.grounds.iter().filter(|g| g.leaf.intersects(&column));
+            match (near.next(), near.next()) {
+                (Some(g), None) if g.covered => (g.whole, g.pose),
+                _ => return None,
+            }
+        } else {
+            let q = self.ground;
+            let mut only = None;
+            for leaf in q.bvh.leaves(|node| node.aabb().intersects(&column)) {
+                let (co, h) = q.colliders.get_unknown_gen(leaf)?;
+                if !q.filter.test(q.bodies, h, co) {
+                    continue;
+                }
+                if only.is_some() || !covers(&q.bvh.leaf_node(leaf)?.aabb(), co) {
+                    return None;
+                }
+                only = Some(co);
+            }
+            let co = only?;
+            (co.shape(), *co.position())
+        };
         let hit = self.cast_down(origin, max_dist)?;
-        crate::surface::planar_on_shape(only.whole, &only.pose, origin, max_dist, radius, &hit)
-            .then_some(hit)
+        crate::surface::planar_on_shape(shape, &pose, origin, max_dist, radius, &hit).then_some(hit)
     }
 
     fn obstacle(&self, from: Vector, to: Vector) -> Option<ObstacleHit> {

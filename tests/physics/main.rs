@@ -11,6 +11,7 @@ mod determinism;
 mod extremes;
 mod flat;
 mod incline;
+mod planar;
 mod seed;
 mod terrains;
 mod timestep;

@@ -4,5 +4,6 @@ mod common;
 mod flight;
 mod focus;
 mod lifecycle;
+mod planar;
 mod props;
 mod sliding;
