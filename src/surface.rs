@@ -155,6 +155,19 @@ pub fn heightfield_below(
     origin: Vector,
     max_dist: Real,
 ) -> Option<SurfaceHit> {
+    heightfield_lookup::<false>(hf, offset, origin, max_dist).map(|(hit, _)| hit)
+}
+
+/// [`heightfield_below`], and with `ROOM` the horizontal distance, m, from `origin` to the
+/// nearest edge of the triangle under it (0 without `ROOM`): within it the surface is that
+/// triangle's plane.
+#[inline]
+fn heightfield_lookup<const ROOM: bool>(
+    hf: &HeightField,
+    offset: Vector,
+    origin: Vector,
+    max_dist: Real,
+) -> Option<(SurfaceHit, Real)> {
     use parry3d::shape::HeightFieldCellStatus as Cell;
     let scale = hf.scale();
     let local = origin - offset;
@@ -219,7 +232,22 @@ pub fn heightfield_below(
         UP
     };
     let point = Vector::new(origin.x, y, origin.z);
-    crate::math::is_finite(point).then_some(SurfaceHit { point, normal })
+    let room = if ROOM {
+        // The distances to the triangle's sides along x and z, and to its diagonal, in
+        // metres: the cell is `cx` by `cz`.
+        let (cx, cz) = (scale.x / ncols as Real, scale.z / nrows as Real);
+        let diagonal = 1.0 / (1.0 / (cx * cx) + 1.0 / (cz * cz)).sqrt();
+        let (sides, across) = match (zigzag, first) {
+            (false, true) => ((u * cx).min(v * cz), 1.0 - u - v),
+            (false, false) => (((1.0 - u) * cx).min((1.0 - v) * cz), u + v - 1.0),
+            (true, true) => ((u * cx).min((1.0 - v) * cz), v - u),
+            (true, false) => (((1.0 - u) * cx).min(v * cz), u - v),
+        };
+        sides.min(across * diagonal)
+    } else {
+        0.0
+    };
+    crate::math::is_finite(point).then_some((SurfaceHit { point, normal }, room))
 }
 
 /// A parry shape at a pose, as a sliding surface.
@@ -308,6 +336,15 @@ impl SlidingSurface for ParrySurface {
     }
 
     fn planar_below(&self, origin: Vector, max_dist: Real, radius: Real) -> Option<SurfaceHit> {
+        if self.lookup {
+            if let Some(hf) = self.shape.as_heightfield() {
+                // The lookup knows its triangle: the plane holds as far as its nearest side.
+                let (hit, room) =
+                    heightfield_lookup::<true>(hf, self.pose.translation, origin, max_dist)?;
+                let fits = room > radius + disc_margin(max_dist) && hit.point.y < origin.y;
+                return fits.then_some(hit);
+            }
+        }
         let hit = self.cast_down(origin, max_dist)?;
         planar_on_shape(
             self.shape.as_ref(),
@@ -375,6 +412,17 @@ pub(crate) fn planar_on_shape(
             && c[1] + r < h.z;
     }
     if let Some(hf) = shape.as_heightfield() {
+        if hf.scale().cmpgt(Vector::ZERO).all() {
+            // The lookup's triangle and its room, checked against the cast's hit.
+            let Some((own, room)) =
+                heightfield_lookup::<true>(hf, pose.translation, origin, max_dist)
+            else {
+                return false;
+            };
+            return room > r
+                && (own.point.y - hit.point.y).abs() <= 1e-4 * (1.0 + own.point.y.abs())
+                && own.normal.dot(hit.normal) > 1.0 - 1e-4;
+        }
         // The cells tile the plane and a heightfield has one height per (x, z): a disc inside
         // one present triangle sees nothing else.
         let Some((i, j)) = hf.cell_at_point(local) else {
