@@ -265,6 +265,9 @@ pub struct ParrySurface {
     revision: u64,
     /// A heightfield with scales > 0 at an unrotated pose: looked up, not ray cast.
     lookup: bool,
+    /// The largest disc that fits inside any triangle of a TriMesh seen from above (its
+    /// radius, m; infinite for other shapes): no wider ring can lie on one triangle.
+    widest_disc: Real,
 }
 
 impl std::fmt::Debug for ParrySurface {
@@ -284,8 +287,12 @@ impl ParrySurface {
             pose,
             revision: 0,
             lookup: false,
+            widest_disc: Real::INFINITY,
         };
         s.lookup = s.can_look_up();
+        if let Some(tm) = s.shape.as_trimesh() {
+            s.widest_disc = tm.triangles().map(|t| inradius(&t)).fold(0.0, Real::max);
+        }
         s
     }
 
@@ -344,6 +351,9 @@ impl SlidingSurface for ParrySurface {
                 let fits = room > radius + disc_margin(max_dist) && hit.point.y < origin.y;
                 return fits.then_some(hit);
             }
+        }
+        if !(radius + disc_margin(max_dist) < self.widest_disc) {
+            return None;
         }
         let hit = self.cast_down(origin, max_dist)?;
         planar_on_shape(
@@ -470,6 +480,20 @@ fn projected(t: &parry3d::shape::Triangle) -> Option<[[Real; 2]; 3]> {
         return None;
     }
     Some(if area > 0.0 { p } else { [p[0], p[2], p[1]] })
+}
+
+/// The radius of the largest disc inside the triangle seen from above, m (0 if it is seen
+/// edge-on): twice its area over its perimeter.
+fn inradius(t: &parry3d::shape::Triangle) -> Real {
+    let Some(p) = projected(t) else {
+        return 0.0;
+    };
+    let area =
+        (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]);
+    let side = |a: [Real; 2], b: [Real; 2]| ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+    let perimeter = side(p[0], p[1]) + side(p[1], p[2]) + side(p[2], p[0]);
+    // `area` is twice the triangle's, so r = 2 A / P is `area / perimeter`.
+    (area.abs() / perimeter).max(0.0)
 }
 
 /// The signed distance (x, z) from `c` to the line through `a`, `b`: positive on the left.

@@ -104,7 +104,8 @@ fn planar_promise_holds_ray_by_ray() {
 /// Where the shortcut must not apply: a ring across a triangle's edge (the disc's centre within
 /// 0.02 m of a cell's side or diagonal: two planes under it), over a heightfield's border, and
 /// under a second layer of mesh (a small roof triangle 0.5 m above the mesh ground, which
-/// the rays from above meet first): `planar_below` answers `None` at every such origin.
+/// the rays from above meet first), and for a ring wider than any triangle: `planar_below`
+/// answers `None` at every such origin.
 #[test]
 fn planar_refused_across_edges_and_under_a_roof() {
     let roof = [
@@ -148,6 +149,20 @@ fn planar_refused_across_edges_and_under_a_roof() {
         assert!(
             tm.planar_below(o, len, radius).is_none(),
             "planar under the roof at {o:?}"
+        );
+    }
+    // A ring wider than any triangle (0.2 m; the cells' triangles hold discs of 0.146 m).
+    for k in 0..200u32 {
+        let x = -7.0 + 14.0 * ((k as Real) * 0.618_034).fract();
+        let z = -7.0 + 14.0 * ((k as Real) * 0.754_878).fract();
+        let o = Vector::new(x, bumps(x, z) + 1.0, z);
+        assert!(
+            tm.planar_below(o, len, 0.2).is_none(),
+            "a 0.2 m ring planar at {o:?}"
+        );
+        assert!(
+            hf.planar_below(o, len, 0.2).is_none(),
+            "a 0.2 m ring planar at {o:?}"
         );
     }
     // Over the border of the heightfield, half the ring finds nothing.
