@@ -218,12 +218,13 @@ mod tests {
     }
 
     /// The ground sampled with the ring placed on the proven plane equals the cast ring: the
-    /// fitted and cross normals within 1e-5 (as unit vectors: the cast ring's own f32
-    /// heights, rounded by ~1e-7 m over a 0.05 m ring, tilt its fit by ~2e-6), the lowest sample's drop within
+    /// fitted normal within 1e-5 (as unit vectors: the cast ring's own f32 heights, rounded
+    /// by ~1e-7 m over a 0.05 m ring, tilt its fit by ~2e-6), the cross normal of two samples
+    /// within 1e-4 (each is ~3e-5 off the plane, on the tilted box), the lowest sample's drop within
     /// 1e-5 m (its direction too, where it is lower than the ring's other samples by more than
     /// that), at 3000 scattered points on a heightfield, the same triangles as a mesh (cells of
-    /// 0.5 m, rings of 0.05 to 0.3 m: many rings straddle an edge), a translated cuboid top and
-    /// a tilted half-space; and the shortcut is taken at hundreds of them (a 0.05 m ring fits
+    /// 0.5 m, rings of 0.05 to 0.3 m: many rings straddle an edge), a translated cuboid top, a
+    /// cuboid tilted 29 degrees and turned, and a tilted half-space; and the shortcut is taken at hundreds of them (a 0.05 m ring fits
     /// inside a 0.5 m cell's triangle about half the time, wider rings rarely).
     #[test]
     fn planar_ring_equals_the_cast_ring() {
@@ -231,6 +232,14 @@ mod tests {
         let cuboid = ParrySurface::new(
             SharedShape::new(Cuboid::new(Vector::new(6.0, 0.5, 5.0))),
             Pose::from_translation(Vector::new(0.5, -0.5, -0.25)),
+        );
+        let tilted = ParrySurface::new(
+            SharedShape::new(Cuboid::new(Vector::new(6.0, 0.5, 5.0))),
+            Pose::from_parts(
+                Vector::new(0.3, -0.5, 0.2),
+                crate::math::Rotation::from_rotation_y(0.4)
+                    * crate::math::Rotation::from_rotation_z(-0.5),
+            ),
         );
         let plane = ParrySurface::new(
             SharedShape::new(HalfSpace::new(Vector::new(0.2, 1.0, -0.1).normalize())),
@@ -240,6 +249,7 @@ mod tests {
             ("heightfield", hf),
             ("trimesh", tm),
             ("cuboid", cuboid),
+            ("tilted cuboid", tilted),
             ("half-space", plane),
         ] {
             let mut planar = 0;
@@ -274,7 +284,7 @@ mod tests {
                     "{name} {p:?}: {a:?} {b:?}"
                 );
                 assert!(
-                    near(a.cross_normal, b.cross_normal),
+                    (a.cross_normal - b.cross_normal).length() < 1e-4,
                     "{name} {p:?}: {a:?} {b:?}"
                 );
                 assert!(

@@ -268,6 +268,8 @@ pub struct ParrySurface {
     /// The largest disc that fits inside any triangle of a TriMesh seen from above (its
     /// radius, m; infinite for other shapes): no wider ring can lie on one triangle.
     widest_disc: Real,
+    /// [`may_be_planar`] for the shape at its pose.
+    may_be_planar: bool,
 }
 
 impl std::fmt::Debug for ParrySurface {
@@ -288,8 +290,10 @@ impl ParrySurface {
             revision: 0,
             lookup: false,
             widest_disc: Real::INFINITY,
+            may_be_planar: false,
         };
         s.lookup = s.can_look_up();
+        s.may_be_planar = may_be_planar(s.shape.as_ref(), &s.pose);
         if let Some(tm) = s.shape.as_trimesh() {
             s.widest_disc = tm.triangles().map(|t| inradius(&t)).fold(0.0, Real::max);
         }
@@ -329,6 +333,7 @@ impl ParrySurface {
         self.pose = pose;
         self.revision += 1;
         self.lookup = self.can_look_up();
+        self.may_be_planar = may_be_planar(self.shape.as_ref(), &self.pose);
     }
 }
 
@@ -352,7 +357,7 @@ impl SlidingSurface for ParrySurface {
                 return fits.then_some(hit);
             }
         }
-        if !(radius + disc_margin(max_dist) < self.widest_disc) {
+        if !(radius + disc_margin(max_dist) < self.widest_disc && self.may_be_planar) {
             return None;
         }
         let hit = self.cast_down(origin, max_dist)?;
@@ -382,11 +387,20 @@ fn disc_margin(max_dist: Real) -> Real {
 /// is not planar there anyway.
 const MAX_CANDIDATES: usize = 24;
 
+/// Whether [`planar_on_shape`] can ever hold for `shape` at `pose`: a cheap test made before
+/// casting anything, so that other shapes do not pay for a ray the ring would not use.
+pub(crate) fn may_be_planar(shape: &dyn parry3d::shape::Shape, pose: &Pose) -> bool {
+    shape.as_halfspace().is_some()
+        || shape.as_cuboid().is_some()
+        || (pose.rotation == Rotation::IDENTITY
+            && (shape.as_heightfield().is_some() || shape.as_trimesh().is_some()))
+}
+
 /// Whether `hit`, the downward ray's hit from `origin` on `shape` at `pose`, lies on a plane
 /// that is the whole surface any downward ray of `max_dist` meets from the same height within
-/// `radius` (m) horizontally: a heightfield triangle, an upward-facing mesh triangle with no
-/// other triangle over the disc, a cuboid's top face (all unrotated), or a half-space whose
-/// solid lies below. Anything else, or any doubt: `false`.
+/// `radius` (m) horizontally: a heightfield triangle or an upward-facing mesh triangle with no
+/// other triangle over the disc (both unrotated), a cuboid's face at any pose, or a half-space
+/// whose solid lies below. Anything else, or any doubt: `false`.
 pub(crate) fn planar_on_shape(
     shape: &dyn parry3d::shape::Shape,
     pose: &Pose,
@@ -406,21 +420,29 @@ pub(crate) fn planar_on_shape(
         // One plane everywhere, its solid below.
         return (pose.rotation * hs.normal).y > 1e-3;
     }
+    let r = radius + disc_margin(max_dist);
+    if let Some(cuboid) = shape.as_cuboid() {
+        // The face the ray entered (any pose: a tilted box's top is a plane too). A ray from
+        // outside that face's plane meets the box first where it crosses the face, if it
+        // crosses it inside the face: so the disc's shadow on the plane, stretched by up to
+        // 1 / n.y along the slope, must lie inside the face.
+        let h = cuboid.half_extents.to_array();
+        let inverse = pose.rotation.inverse();
+        let n = (inverse * hit.normal).to_array();
+        let at = (inverse * (hit.point - pose.translation)).to_array();
+        let Some(k) = (0..3).find(|&k| n[k].abs() > 1.0 - 1e-5) else {
+            return false;
+        };
+        let size = h.iter().fold(0.0, |m: Real, x| m.max(x.abs()));
+        let reach = r / hit.normal.y + 1e-5 * (1.0 + size);
+        return (at[k].abs() - h[k]).abs() <= 1e-4 * (1.0 + size)
+            && (0..3).all(|a| a == k || at[a].abs() + reach < h[a]);
+    }
     if pose.rotation != Rotation::IDENTITY {
         return false;
     }
-    let r = radius + disc_margin(max_dist);
     let local = origin - pose.translation;
     let c = [local.x, local.z];
-    if let Some(cuboid) = shape.as_cuboid() {
-        let h = cuboid.half_extents;
-        return hit.normal == UP
-            && local.y > h.y
-            && c[0] - r > -h.x
-            && c[0] + r < h.x
-            && c[1] - r > -h.z
-            && c[1] + r < h.z;
-    }
     if let Some(hf) = shape.as_heightfield() {
         if hf.scale().cmpgt(Vector::ZERO).all() {
             // The lookup's triangle and its room, checked against the cast's hit.

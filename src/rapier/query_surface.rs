@@ -475,6 +475,9 @@ impl SlidingSurface for QuerySurface<'_> {
             let co = only?;
             (co.shape(), *co.position())
         };
+        if !crate::surface::may_be_planar(shape, &pose) {
+            return None;
+        }
         let hit = self.cast_down(origin, max_dist)?;
         crate::surface::planar_on_shape(shape, &pose, origin, max_dist, radius, &hit).then_some(hit)
     }

@@ -53,7 +53,7 @@ impl SlidingSurface for Casting<'_> {
 /// same answer, to the bit (one rule for both); where they answer, 40 rays from within the
 /// 0.1 m disc hit the given plane, heights within 1e-5 m and normals within 1e-5; and they
 /// answer at hundreds of origins on a heightfield of 0.5 m cells, a bumpy mesh of 1 m
-/// cells and a flat box. Returns how many answered.
+/// cells, a flat box and a box tilted 30 degrees and turned. Returns how many answered.
 fn check(world: &PhysicsWorld, name: &str, height: impl Fn(f32, f32) -> f32) -> usize {
     let plain = surface(world);
     let mut focused = surface(world);
@@ -64,7 +64,10 @@ fn check(world: &PhysicsWorld, name: &str, height: impl Fn(f32, f32) -> f32) -> 
         let fx = ((k as f32) * 0.618_034).fract();
         let fz = ((k as f32) * 0.754_878).fract();
         let (x, z) = (-3.8 + 7.6 * fx, -3.8 + 7.6 * fz);
-        let origin = Vector::new(x, height(x, z) + 1.0, z);
+        // 1 m over the ground, where there is ground.
+        let ground = plain.cast_down(Vector::new(x, 30.0, z), 60.0);
+        let y = ground.map_or(height(x, z), |h| h.point.y);
+        let origin = Vector::new(x, y + 1.0, z);
         let a = focused.planar_below(origin, len, radius);
         let b = plain.planar_below(origin, len, radius);
         assert_eq!(a, b, "{name} {origin:?}: focused and plain differ");
@@ -132,6 +135,12 @@ fn planar_answers_are_the_same_focused_or_not_and_hold_ray_by_ray() {
         ColliderBuilder::cuboid(3.0, 1.0, 3.0).translation(Vector::new(0.3, -1.0, -0.2))
     ]);
     assert!(check(&box_world, "flat box", |_, _| 0.0) > 1500);
+    let tilt = frf::math::Rotation::from_rotation_y(0.4)
+        * frf::math::Rotation::from_rotation_z(-30f32.to_radians());
+    let tilted_world = world_of(vec![ColliderBuilder::cuboid(3.0, 0.5, 3.0)
+        .translation(Vector::new(0.0, -0.2, 0.0))
+        .rotation(tilt.to_scaled_axis())]);
+    assert!(check(&tilted_world, "tilted box", |_, _| 0.0) > 1000);
 }
 
 /// Two ground colliders side by side (a heightfield over x < 0.2 m, a box over x > -0.2 m):
