@@ -357,7 +357,8 @@ impl SlidingSurface for ParrySurface {
                 return fits.then_some(hit);
             }
         }
-        if !(radius + disc_margin(max_dist) < self.widest_disc && self.may_be_planar) {
+        let may_fit = radius + disc_margin(max_dist) < self.widest_disc;
+        if !(may_fit && self.may_be_planar) {
             return None;
         }
         let hit = self.cast_down(origin, max_dist)?;
@@ -563,7 +564,8 @@ fn segment_distance(a: [Real; 2], b: [Real; 2], c: [Real; 2]) -> Real {
 fn on_plane(t: &parry3d::shape::Triangle, local: Vector, hit: &SurfaceHit, pose: &Pose) -> bool {
     let n = (t.b - t.a).cross(t.c - t.a);
     let n = if n.y < 0.0 { -n } else { n }.normalize_or_zero();
-    if !(n.y > 1e-3) {
+    let facing_up = n.y > 1e-3;
+    if !facing_up {
         return false;
     }
     let y = t.a.y - (n.x * (local.x - t.a.x) + n.z * (local.z - t.a.z)) / n.y;
