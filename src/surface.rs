@@ -265,8 +265,8 @@ pub struct ParrySurface {
     revision: u64,
     /// A heightfield with scales > 0 at an unrotated pose: looked up, not ray cast.
     lookup: bool,
-    /// The largest disc that fits inside any triangle of a TriMesh seen from above (its
-    /// radius, m; infinite for other shapes): no wider ring can lie on one triangle.
+    /// The largest disc that fits inside any triangle of a TriMesh or heightfield seen from
+    /// above (its radius, m; infinite for other shapes): no wider ring lies on one triangle.
     widest_disc: Real,
     /// [`may_be_planar`] for the shape at its pose.
     may_be_planar: bool,
@@ -296,6 +296,11 @@ impl ParrySurface {
         s.may_be_planar = may_be_planar(s.shape.as_ref(), &s.pose);
         if let Some(tm) = s.shape.as_trimesh() {
             s.widest_disc = tm.triangles().map(|t| inradius(&t)).fold(0.0, Real::max);
+        } else if let Some(hf) = s.shape.as_heightfield() {
+            // Every cell's triangles are right triangles with legs of one cell.
+            let scale = hf.scale().abs();
+            let (cx, cz) = (scale.x / hf.ncols() as Real, scale.z / hf.nrows() as Real);
+            s.widest_disc = cx * cz / (cx + cz + (cx * cx + cz * cz).sqrt());
         }
         s
     }
@@ -348,6 +353,10 @@ impl SlidingSurface for ParrySurface {
     }
 
     fn planar_below(&self, origin: Vector, max_dist: Real, radius: Real) -> Option<SurfaceHit> {
+        let may_fit = radius + disc_margin(max_dist) < self.widest_disc;
+        if !(may_fit && self.may_be_planar) {
+            return None;
+        }
         if self.lookup {
             if let Some(hf) = self.shape.as_heightfield() {
                 // The lookup knows its triangle: the plane holds as far as its nearest side.
@@ -356,10 +365,6 @@ impl SlidingSurface for ParrySurface {
                 let fits = room > radius + disc_margin(max_dist) && hit.point.y < origin.y;
                 return fits.then_some(hit);
             }
-        }
-        let may_fit = radius + disc_margin(max_dist) < self.widest_disc;
-        if !(may_fit && self.may_be_planar) {
-            return None;
         }
         let hit = self.cast_down(origin, max_dist)?;
         planar_on_shape(
