@@ -55,6 +55,8 @@ struct Ground<'a> {
     /// shape is inside the leaf's box.
     covered: bool,
     shape: Local<'a>,
+    /// The collider's shape itself, for the planar test.
+    whole: &'a dyn Shape,
 }
 
 /// A ground shape, with the cuboid (a game's flat ground) cast by hand.
@@ -125,11 +127,8 @@ impl<'a> QuerySurface<'a> {
             };
             let pose = *co.position();
             let inverse = pose.rotation.inverse();
-            let (leaf, own) = (node.aabb(), co.compute_aabb());
-            let scale = leaf.mins.abs().max(leaf.maxs.abs()).max_element();
-            let margin = Vector::splat(ENTRY_GUARD + ENTRY_GUARD * scale);
-            let covered = (leaf.mins + margin).cmple(own.mins).all()
-                && (leaf.maxs - margin).cmpge(own.maxs).all();
+            let leaf = node.aabb();
+            let covered = covers(&leaf, co);
             grounds.push(Ground {
                 leaf,
                 covered,
@@ -139,6 +138,7 @@ impl<'a> QuerySurface<'a> {
                 local_inv: Vector::ONE / (inverse * DOWN_RAY),
                 unrotated: pose.rotation == Rotation::IDENTITY,
                 shape,
+                whole: co.shape(),
             });
         }
         let obstacles_near = self.obstacles.is_some_and(|q| {
@@ -264,6 +264,15 @@ impl Ground<'_> {
         };
         Some((toi, normal))
     }
+}
+
+/// Whether a collider's broad-phase box `leaf` holds its shape's own box with
+/// [`ENTRY_GUARD`] to spare: then any hit on the shape is inside the box.
+fn covers(leaf: &Aabb, co: &rapier3d::prelude::Collider) -> bool {
+    let own = co.compute_aabb();
+    let scale = leaf.mins.abs().max(leaf.maxs.abs()).max_element();
+    let margin = Vector::splat(ENTRY_GUARD + ENTRY_GUARD * scale);
+    (leaf.mins + margin).cmple(own.mins).all() && (leaf.maxs - margin).cmpge(own.maxs).all()
 }
 
 /// A margin, m (and per metre of ray), far above the rounding of a hit's time or of a box's
@@ -421,6 +430,56 @@ impl SlidingSurface for QuerySurface<'_> {
             normal = -normal;
         }
         crate::math::is_finite(point).then_some(SurfaceHit { point, normal })
+    }
+
+    fn planar_below(&self, origin: Vector, max_dist: Real, radius: Real) -> Option<SurfaceHit> {
+        // Every ray over the disc stays in this column; any collider it can meet has a
+        // broad-phase box meeting the column. With exactly one such ground collider, whose
+        // box covers its shape (so the pipeline keeps every hit on it), the rays' hits are
+        // that shape's, and the shape's planar test holds for them. The same rule, focused
+        // or not, so that a focused run stays the unfocused one to the bit.
+        let reach = Vector::new(radius, 0.0, radius).abs()
+            + Vector::splat(RAY_BOX_SLACK + ENTRY_GUARD * (1.0 + max_dist.abs()));
+        let (lo, hi) = (origin - reach - UP * max_dist.abs(), origin + reach);
+        let valid = max_dist.is_finite()
+            && radius.is_finite()
+            && crate::math::is_finite(lo)
+            && crate::math::is_finite(hi);
+        if !valid {
+            return None;
+        }
+        let column = Aabb::new(lo, hi);
+        let focused = self
+            .region
+            .as_ref()
+            .filter(|r| lo.cmpge(r.lo).all() && hi.cmple(r.hi).all());
+        let (shape, pose) = if let Some(region) = focused {
+            let mut near = region.grounds.iter().filter(|g| g.leaf.intersects(&column));
+            match (near.next(), near.next()) {
+                (Some(g), None) if g.covered => (g.whole, g.pose),
+                _ => return None,
+            }
+        } else {
+            let q = self.ground;
+            let mut only = None;
+            for leaf in q.bvh.leaves(|node| node.aabb().intersects(&column)) {
+                let (co, h) = q.colliders.get_unknown_gen(leaf)?;
+                if !q.filter.test(q.bodies, h, co) {
+                    continue;
+                }
+                if only.is_some() || !covers(&q.bvh.leaf_node(leaf)?.aabb(), co) {
+                    return None;
+                }
+                only = Some(co);
+            }
+            let co = only?;
+            (co.shape(), *co.position())
+        };
+        if !crate::surface::may_be_planar(shape, &pose) {
+            return None;
+        }
+        let hit = self.cast_down(origin, max_dist)?;
+        crate::surface::planar_on_shape(shape, &pose, origin, max_dist, radius, &hit).then_some(hit)
     }
 
     fn obstacle(&self, from: Vector, to: Vector) -> Option<ObstacleHit> {
