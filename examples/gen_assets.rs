@@ -14,7 +14,7 @@ use std::fs::{self, File};
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
-use frf::generate::{cap_mesh, sky_dome_mesh, volcano_mesh, write_obj, GeneratedMesh};
+use frf::generate::{cap_mesh, sky_dome_mesh, write_obj, GeneratedMesh, VolcanoShape};
 
 fn main() -> Result<(), Box<dyn Error>> {
     let out_dir = std::env::args_os()
@@ -36,7 +36,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     )?;
     write_text(&out_dir, "fluido.mtl", FLUIDO_MTL, &mut written)?;
 
-    let terreno = volcano_mesh(200.0, 128, 30.0, 8.0, 6.0);
+    let terreno = VolcanoShape::default().mesh(128);
     write_mesh(
         &out_dir,
         "terreno",

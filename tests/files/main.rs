@@ -3,6 +3,7 @@
 mod data;
 mod errors;
 mod runner;
+mod volcano;
 
 use std::path::{Path, PathBuf};
 
