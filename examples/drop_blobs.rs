@@ -3,12 +3,18 @@
 //! stop.
 //!
 //! `cargo run --release --example drop_blobs [-- --seconds S]` prints one line per simulated
-//! second (phase, centroid, speed of each blob). With the `render` feature it opens a window
-//! instead (`frf::render::app`), or renders headless frames:
+//! second (phase, centroid, speed of each blob) for S s (default 20). With the `render`
+//! feature it opens a window instead (`frf::render::app`), or renders headless frames:
 //!
 //! ```text
 //! cargo run --release --features render --example drop_blobs [-- --headless --frames N --out DIR]
 //! ```
+//!
+//! `--seconds S` works there too: the window closes (or the headless frames stop) after S s
+//! of simulated time.
+
+#[cfg(not(feature = "render"))]
+mod common;
 
 use frf::rapier::{BlobSet, FluidBlobBuilder};
 use frf::terrain::{ParametricHeightmap, WaveCombine};
@@ -93,39 +99,33 @@ fn main() {
 /// The text: one line per simulated second.
 #[cfg(not(feature = "render"))]
 fn main() {
-    use frf::rapier::{FluidPipeline, Phase};
-    let seconds: f32 = std::env::args()
-        .skip_while(|a| a != "--seconds")
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(20.0);
+    use frf::rapier::Phase;
+    let seconds = common::seconds_arg(20.0).unwrap_or_else(|e| {
+        eprintln!("drop_blobs: {e}");
+        std::process::exit(1);
+    });
     let (mut world, mut blobs) = scene();
-    let mut fluid = FluidPipeline::new();
-    let steps_per_second = (1.0 / world.integration_parameters.dt).round() as usize;
-    for step in 1..=(seconds as usize * steps_per_second) {
-        fluid.step(&mut world, &mut blobs);
-        if step % steps_per_second == 0 {
-            let mut line = format!("t={:5.1}s", fluid.time());
-            for (_, b) in blobs.iter() {
-                match (b.phase(), b.sliding(), b.body()) {
-                    (Phase::Sliding, Some(s), _) => {
-                        let c = s.centroid();
-                        line += &format!(
-                            " | slide ({:6.2},{:5.2},{:6.2}) {:4.2} m/s",
-                            c.x,
-                            c.y,
-                            c.z,
-                            s.max_speed()
-                        );
-                    }
-                    (_, _, Some(body)) => {
-                        let p = world.bodies[body].translation();
-                        line += &format!(" | fly   ({:6.2},{:5.2},{:6.2})", p.x, p.y, p.z);
-                    }
-                    _ => {}
+    common::print_each_second(&mut world, &mut blobs, seconds, |_, world, blobs| {
+        let mut line = String::new();
+        for (_, b) in blobs.iter() {
+            match (b.phase(), b.sliding(), b.body()) {
+                (Phase::Sliding, Some(s), _) => {
+                    let c = s.centroid();
+                    line += &format!(
+                        "| slide ({:6.2},{:5.2},{:6.2}) {:4.2} m/s ",
+                        c.x,
+                        c.y,
+                        c.z,
+                        s.max_speed()
+                    );
                 }
+                (_, _, Some(body)) => {
+                    let p = world.bodies[body].translation();
+                    line += &format!("| fly   ({:6.2},{:5.2},{:6.2}) ", p.x, p.y, p.z);
+                }
+                _ => {}
             }
-            println!("{line}  frf {:.0} us", fluid.frf_time_us());
         }
-    }
+        line
+    });
 }

@@ -5,13 +5,20 @@
 //! - Into a glue pool, a steel ball (it sinks slowly, at Stokes' speed) and a wooden one (it
 //!   floats, weighed by the glue it displaces).
 //!
-//! `cargo run --release --example props [-- --seconds S]` prints one line per simulated second.
-//! With the `render` feature it opens a window instead (`frf::render::app`: the crates and
-//! balls follow their rigid bodies), or renders headless frames:
+//! `cargo run --release --example props [-- --seconds S]` prints one line per simulated second
+//! for S s (default 12). With the `render` feature it opens a window instead
+//! (`frf::render::app`: the crates and balls follow their rigid bodies), or renders headless
+//! frames:
 //!
 //! ```text
 //! cargo run --release --features render --example props [-- --headless --frames N --out DIR]
 //! ```
+//!
+//! `--seconds S` works there too: the window closes (or the headless frames stop) after S s
+//! of simulated time.
+
+#[cfg(not(feature = "render"))]
+mod common;
 
 use frf::rapier::{BlobSet, FluidBlobBuilder};
 use frf::{FluidParams, RestShape};
@@ -147,34 +154,26 @@ fn main() {
 /// The text: one line per simulated second.
 #[cfg(not(feature = "render"))]
 fn main() {
-    use frf::rapier::FluidPipeline;
-    let seconds: f32 = std::env::args()
-        .skip_while(|a| a != "--seconds")
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(12.0);
+    let seconds = common::seconds_arg(12.0).unwrap_or_else(|e| {
+        eprintln!("props: {e}");
+        std::process::exit(1);
+    });
     let (mut world, mut blobs, props) = scene();
     let start = |b: RigidBodyHandle, w: &PhysicsWorld| w.bodies[b].translation();
     let (crate0, block0) = (
         start(props.light_crate, &world),
         start(props.heavy_block, &world),
     );
-    let mut fluid = FluidPipeline::new();
-    let steps_per_second = (1.0 / world.integration_parameters.dt).round() as usize;
-    for step in 1..=(seconds as usize * steps_per_second) {
-        fluid.step(&mut world, &mut blobs);
-        if step % steps_per_second == 0 {
-            let p = |b: RigidBodyHandle| world.bodies[b].translation();
-            let v = |b: RigidBodyHandle| world.bodies[b].linvel();
-            println!(
-                "t={:4.1}s  crate moved {:5.2} m  block moved {:5.3} m  steel y {:4.2} ({:5.2} m/s)  wood y {:4.2}",
-                fluid.time(),
-                (p(props.light_crate) - crate0).length(),
-                (p(props.heavy_block) - block0).length(),
-                p(props.steel).y,
-                v(props.steel).y,
-                p(props.wood).y,
-            );
-        }
-    }
+    common::print_each_second(&mut world, &mut blobs, seconds, |_, world, _| {
+        let p = |b: RigidBodyHandle| world.bodies[b].translation();
+        let v = |b: RigidBodyHandle| world.bodies[b].linvel();
+        format!(
+            "crate moved {:5.2} m  block moved {:5.3} m  steel y {:4.2} ({:5.2} m/s)  wood y {:4.2}",
+            (p(props.light_crate) - crate0).length(),
+            (p(props.heavy_block) - block0).length(),
+            p(props.steel).y,
+            v(props.steel).y,
+            p(props.wood).y,
+        )
+    });
 }

@@ -45,7 +45,11 @@ pub trait Simulation {
     fn relaunch(&mut self) {}
 }
 
-/// The plain simulation: a world, its blobs and a [`FluidPipeline`] stepping them.
+/// What the relaunch key does to a [`RapierSim`]'s world and blobs.
+pub type Relaunch = Box<dyn FnMut(&mut PhysicsWorld, &mut BlobSet)>;
+
+/// The plain simulation: a world, its blobs and a [`FluidPipeline`] stepping them, and
+/// optionally what the relaunch key does.
 pub struct RapierSim {
     /// The rapier world.
     pub world: PhysicsWorld,
@@ -53,16 +57,30 @@ pub struct RapierSim {
     pub blobs: BlobSet,
     /// The pipeline.
     pub pipeline: FluidPipeline,
+    relaunch: Option<Relaunch>,
 }
 
 impl RapierSim {
-    /// A simulation of `world` and `blobs` with a default pipeline.
+    /// A simulation of `world` and `blobs` with a default pipeline; the relaunch key does
+    /// nothing.
     pub fn new(world: PhysicsWorld, blobs: BlobSet) -> Self {
         Self {
             world,
             blobs,
             pipeline: FluidPipeline::new(),
+            relaunch: None,
         }
+    }
+
+    /// The relaunch key (Space or L) calls `relaunch` on the world and the blobs (e.g. to
+    /// remove a blob and throw it again), then starts a fresh pipeline (the clock restarts).
+    #[must_use]
+    pub fn on_relaunch(
+        mut self,
+        relaunch: impl FnMut(&mut PhysicsWorld, &mut BlobSet) + 'static,
+    ) -> Self {
+        self.relaunch = Some(Box::new(relaunch));
+        self
     }
 }
 
@@ -81,6 +99,12 @@ impl Simulation for RapierSim {
     }
     fn step_us(&self) -> f64 {
         self.pipeline.frf_time_us()
+    }
+    fn relaunch(&mut self) {
+        if let Some(relaunch) = &mut self.relaunch {
+            relaunch(&mut self.world, &mut self.blobs);
+            self.pipeline = FluidPipeline::new();
+        }
     }
 }
 
@@ -219,6 +243,8 @@ pub fn fixed_terrain(
 /// blob, the dynamic bodies (see [`BodyViews`]) and, if `setup` has no terrain, the fixed
 /// colliders (see [`fixed_terrain`]). Windowed, the physics steps at its fixed `dt` against
 /// wall time; headless, `args.steps_per_frame` steps between frames (deterministic frames).
+/// It ends when the window is closed, the headless frames are all rendered or, with
+/// `--seconds S`, at the first frame showing `S` s of simulated time.
 /// Returns the number of headless frames rendered (0 in a window).
 pub async fn run<S: Simulation>(
     args: &RenderArgs,
@@ -295,11 +321,16 @@ pub async fn run<S: Simulation>(
         };
         bodies.update(sim.world());
         let fluids = fluid_frames(sim.blobs(), sim.world());
+        // `--seconds`: this frame, showing that time, is the last.
+        let last = args
+            .seconds
+            .is_some_and(|s| sim.time() >= s - 0.5 * dt as f64);
         // Headless, a frame is `steps_per_frame` fixed steps of simulated time.
         let frame_dt = dt * args.steps_per_frame as f32;
         if !view
             .frame_fluids(&mut surface, &fluids, &status, frame_dt)
             .await
+            || last
         {
             break;
         }

@@ -5,6 +5,7 @@
 //! --headless            render off-screen (no display needed) and write PNG frames
 //! --frames N            frames to render headless (default 60)
 //! --steps-per-frame K   fixed physics steps between headless frames (default 1; a time-lapse)
+//! --seconds S           stop after S s of simulated time (windowed or headless)
 //! --out DIR             where the frames go (default ./frames)
 //! --size WxH            frame size (default: the program's window size)
 //! --mode M              textured | wireframe | vertices (the Q, A, Z keys)
@@ -15,8 +16,10 @@
 //! --no-hud              no status line or help      --no-help         no help (status line kept)
 //! ```
 //!
-//! Without a display (no `DISPLAY` nor `WAYLAND_DISPLAY`) and without `--headless`, a
-//! program says so on stderr and renders headless with the defaults.
+//! Without a display (no `DISPLAY` nor `WAYLAND_DISPLAY`) and without `--headless`, or when
+//! a display is set but no window can be opened on it (a dead X server, an Xvfb without GL,
+//! no GPU adapter for the window), a program says so on stderr, with the reason, and renders
+//! headless with the defaults.
 
 use super::{RenderMode, ViewSettings};
 use kiss3d::prelude::*;
@@ -46,6 +49,8 @@ pub struct RenderArgs {
     pub frames: usize,
     /// Fixed physics steps between headless frames.
     pub steps_per_frame: usize,
+    /// Simulated time after which the program stops, s (`--seconds`; windowed or headless).
+    pub seconds: Option<f64>,
     /// Where headless frames go.
     pub out: PathBuf,
     /// Frame size, pixels, if given.
@@ -68,6 +73,7 @@ impl Default for RenderArgs {
             headless: false,
             frames: DEFAULT_FRAMES,
             steps_per_frame: 1,
+            seconds: None,
             out: PathBuf::from(DEFAULT_OUT),
             size: None,
             settings: ViewSettings::default(),
@@ -84,6 +90,7 @@ pub const USAGE: &str = "\
   --headless            render off-screen (no display needed) and write PNG frames
   --frames N            frames to render headless (default 60)
   --steps-per-frame K   fixed physics steps between headless frames (default 1)
+  --seconds S           stop after S s of simulated time (windowed or headless)
   --out DIR             where the frames go (default ./frames)
   --size WxH            frame size (default: the window size of the configuration)
   --mode M              textured | wireframe | vertices (the Q, A, Z keys)
@@ -126,6 +133,17 @@ impl RenderArgs {
                     a.steps_per_frame = v
                         .parse()
                         .map_err(|_| format!("--steps-per-frame: `{v}` is not a whole number"))?;
+                }
+                "--seconds" => {
+                    let v = value("--seconds")?;
+                    a.seconds = Some(
+                        v.parse::<f64>()
+                            .ok()
+                            .filter(|s| s.is_finite() && *s > 0.0)
+                            .ok_or_else(|| {
+                                format!("--seconds: `{v}` is not a positive number of seconds")
+                            })?,
+                    );
                 }
                 "--out" => a.out = PathBuf::from(value("--out")?),
                 "--size" => {
@@ -207,6 +225,34 @@ pub fn display_available() -> bool {
     }
 }
 
+/// Opens a kiss3d window, or says why it cannot. kiss3d 0.47 panics when it cannot (its
+/// event loop, window, surface or adapter: `expect`s in `Canvas::open`), so the panic is
+/// caught, with the panic hook silenced meanwhile, and its message returned.
+async fn open_window(title: &str, width: u32, height: u32) -> Result<Window, String> {
+    use std::future::Future;
+    use std::panic::{catch_unwind, AssertUnwindSafe};
+    use std::task::Poll;
+    let mut opening = Box::pin(Window::new_with_size(title, width, height));
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let result = std::future::poll_fn(|cx| {
+        match catch_unwind(AssertUnwindSafe(|| opening.as_mut().poll(cx))) {
+            Ok(Poll::Ready(window)) => Poll::Ready(Ok(window)),
+            Ok(Poll::Pending) => Poll::Pending,
+            Err(panic) => Poll::Ready(Err(panic)),
+        }
+    })
+    .await;
+    std::panic::set_hook(hook);
+    result.map_err(|panic| {
+        panic
+            .downcast_ref::<String>()
+            .cloned()
+            .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_else(|| "kiss3d failed".to_string())
+    })
+}
+
 /// Where frames go: a window on screen, or an off-screen surface writing PNG files.
 #[allow(clippy::large_enum_variant)]
 pub enum Surface {
@@ -227,8 +273,8 @@ pub enum Surface {
 
 impl Surface {
     /// Opens what `args` asks for: a `width` x `height` window titled `title`, or (with
-    /// `--headless`, or when no display is available) an off-screen surface that writes
-    /// `args.frames` frames into `args.out`.
+    /// `--headless`, or when no display is available, or when the window cannot be opened: see
+    /// the module docs) an off-screen surface that writes `args.frames` frames into `args.out`.
     pub async fn open(args: &RenderArgs, title: &str, width: u32, height: u32) -> Surface {
         let (w, h) = args.size.unwrap_or((width, height));
         let headless = args.headless || {
@@ -244,9 +290,18 @@ impl Surface {
             none
         };
         if headless {
-            Self::offscreen(w, h, Some(&args.out), args.frames).await
-        } else {
-            Surface::Window(Window::new_with_size(title, w, h).await)
+            return Self::offscreen(w, h, Some(&args.out), args.frames).await;
+        }
+        match open_window(title, w, h).await {
+            Ok(window) => Surface::Window(window),
+            Err(why) => {
+                eprintln!(
+                    "{title}: cannot open a window ({why}): rendering {} frames headless into {}",
+                    args.frames,
+                    args.out.display()
+                );
+                Self::offscreen(w, h, Some(&args.out), args.frames).await
+            }
         }
     }
 
