@@ -4,6 +4,8 @@
 //! Each test opens its own off-screen surface (its own GPU device); they take turns through
 //! one lock so that only one device is alive at a time.
 
+#[cfg(feature = "rapier")]
+mod args;
 mod pixels;
 
 use frf::io::scene::Scene;
@@ -43,8 +45,8 @@ impl Rig {
     fn new(settings: ViewSettings, fixed: bool, distance: f32) -> Rig {
         let config = data("config.txt");
         let mut scene = Scene::from_config(&config).expect("Data/config.txt loads");
-        // Dropped onto the 40-degree flank (the launch point of the config is the flight's,
-        // near the rim).
+        // Dropped onto the flank, 48 degrees steep there (the launch point of the config is
+        // the flight's, near the rim).
         scene.position = frf::Vector::new(22.0, 30.0, 3.0);
         let blob = scene.blob().expect("the blob is built");
         let mut setup = SceneSetup::from_config(&config, &scene).expect("render setup");
