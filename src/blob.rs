@@ -141,6 +141,16 @@ impl BlobBuilder {
         let p = &self.params;
         p.validate()?;
         let rest = self.rest;
+        if p.model == crate::params::ModelKind::Calibrated && rest.drivers().is_some() {
+            // Its volume shares and thicknesses live on the control mesh's own SV.
+            return Err(crate::error::ParamError::new(
+                "model",
+                "calibrated",
+                "the calibrated model needs a rest shape whose SV is its control mesh, \
+                 not a finer surface mesh driven by coarser control points",
+            )
+            .into());
+        }
         let d_min = rest.min_distance();
         let d_zero = match p.zero_repulsion {
             ZeroRepulsion::Local => p.zero_repulsion_factor * rest.spacing(),
@@ -190,9 +200,10 @@ impl BlobBuilder {
         let top = rest
             .vertices()
             .iter()
+            .chain(rest.surface_vertices())
             .map(|v| pose.transform_point(*v).y)
             .fold(pose.translation.y, Real::max);
-        let n = rest.len();
+        let (n, m) = (rest.len(), rest.surface_len());
         let mut points = Vec::with_capacity(n);
         let mut normals = Vec::with_capacity(n);
         let mut missing = Vec::new();
@@ -253,7 +264,9 @@ impl BlobBuilder {
             velocities,
             supported: vec![true; n],
             lambda: vec![1.0; n],
-            surface_vertices: vec![Vector::ZERO; n],
+            surface_vertices: vec![Vector::ZERO; m],
+            surface_base: Vec::new(),
+            control_surface: Vec::new(),
             thickness_scale: 1.0,
             volume: 0.0,
             centroid: Vector::ZERO,
@@ -289,6 +302,10 @@ pub struct Blob {
     pub(crate) supported: Vec<bool>,
     pub(crate) lambda: Vec<Real>,
     pub(crate) surface_vertices: Vec<Vector>,
+    /// With a finer surface mesh: SV's base points, interpolated from P (empty otherwise).
+    pub(crate) surface_base: Vec<Vector>,
+    /// With a finer surface mesh: `P_i + K_i` at the control points (empty otherwise).
+    pub(crate) control_surface: Vec<Vector>,
     pub(crate) thickness_scale: Real,
     pub(crate) volume: Real,
     pub(crate) centroid: Vector,
@@ -320,7 +337,8 @@ fn stable_step(kernel: &dyn RepulsionKernel, rest: &RestShape, p: &FluidParams) 
 }
 
 impl Blob {
-    /// Number of control points (= SV vertices).
+    /// Number of control points (= SV vertices, unless the rest shape drives a finer surface
+    /// mesh: see [`Blob::surface_vertices`]).
     pub fn len(&self) -> usize {
         self.points.len()
     }
@@ -366,14 +384,38 @@ impl Blob {
         &self.supported
     }
 
-    /// The visible surface SV's vertices `V_i = P_i + K_i`, m.
+    /// The visible surface SV's vertices `V_i = P_i + K_i`, m: one per control point, or,
+    /// when the rest shape drives a finer surface mesh, one per vertex of that mesh
+    /// ([`RestShape::surface_len`]), `V_f = P_f + K_f` with `P_f` and `N_f` interpolated from
+    /// the control points (see [`crate::SurfaceDriver`]) and `K_f = lambda(P_f.y) CV_f N_f`.
     pub fn surface_vertices(&self) -> &[Vector] {
         &self.surface_vertices
     }
 
-    /// SV's triangles (counter-clockwise seen from above); SC is the same over P, reversed.
+    /// SV's base points under [`Blob::surface_vertices`] (on SC), m: the control points
+    /// themselves, or their interpolation at a finer surface mesh's vertices.
+    pub fn surface_base(&self) -> &[Vector] {
+        if self.surface_base.is_empty() {
+            &self.points
+        } else {
+            &self.surface_base
+        }
+    }
+
+    /// SV's triangles over [`Blob::surface_vertices`] (counter-clockwise seen from above); SC
+    /// is the same over [`Blob::surface_base`], reversed.
     pub fn triangles(&self) -> &[[u32; 3]] {
-        self.rest.triangles()
+        self.rest.surface_triangles()
+    }
+
+    /// SV above each control point, `P_i + K_i`, m (what [`Blob::surface_vertices`] is
+    /// without a finer surface mesh): with [`RestShape::triangles`], the fluid's top over SC.
+    pub fn control_surface(&self) -> &[Vector] {
+        if self.control_surface.is_empty() {
+            &self.surface_vertices
+        } else {
+            &self.control_surface
+        }
     }
 
     /// The thickness scale the volume correction applied at the last rebuild (1 without it).
@@ -454,9 +496,9 @@ impl Blob {
         (Vector::new(lo.x, 0.0, lo.z), Vector::new(hi.x, 0.0, hi.z))
     }
 
-    /// The largest thickness |V_i - P_i|, m.
+    /// The largest thickness |V_i - P_i| over SV, m.
     pub fn max_thickness(&self) -> Real {
-        self.points
+        self.surface_base()
             .iter()
             .zip(&self.surface_vertices)
             .map(|(p, v)| p.distance(*v))

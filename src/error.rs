@@ -87,6 +87,24 @@ pub enum SetupError {
         "the rest mesh is flat: every vertex lies on the base plane, so the blob has no volume"
     )]
     Flat,
+    /// The surface mesh a control mesh drives is not a cap (its vertices are named).
+    #[error("the surface mesh: {0}")]
+    SurfaceMesh(Box<SetupError>),
+    /// The control mesh and the surface mesh it drives do not cover the same footprint.
+    #[error(
+        "mismatched footprints: {mesh} mesh vertex {vertex} lies {distance} m outside the other \
+         mesh's footprint (at most {limit} m, the control points' mean spacing)"
+    )]
+    FootprintMismatch {
+        /// Which mesh the vertex is in: `surface` or `control`.
+        mesh: &'static str,
+        /// The vertex (0-based, in that mesh).
+        vertex: usize,
+        /// How far outside the other mesh's footprint it lies, seen from above, m.
+        distance: f32,
+        /// The largest distance allowed, m.
+        limit: f32,
+    },
 }
 
 impl SetupError {
@@ -98,6 +116,8 @@ impl SetupError {
             SetupError::Folded { vertices, .. } | SetupError::Vertical { vertices, .. } => {
                 vertices.iter().map(|&v| v as usize).collect()
             }
+            SetupError::SurfaceMesh(inner) => inner.vertices(),
+            SetupError::FootprintMismatch { vertex, .. } => vec![*vertex],
             _ => Vec::new(),
         }
     }

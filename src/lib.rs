@@ -68,5 +68,5 @@ pub use materials::Material;
 pub use math::{Pose, Real, Vector};
 pub use params::FluidParams;
 pub use pipeline::{FixedStep, FrfPipeline, ObstacleImpulse, StepStats};
-pub use rest_shape::RestShape;
+pub use rest_shape::{RestShape, SurfaceDriver};
 pub use surface::{ObstacleHit, ParrySurface, SlidingSurface, SurfaceHit};

@@ -721,24 +721,29 @@ impl FrfPipeline {
 
     /// Puts a blob whose numbers broke back to its last finite state, and freezes it.
     fn contain(&mut self, blob: &mut Blob) {
-        let bad = blob
-            .points
-            .iter()
-            .chain(&blob.velocities)
-            .chain(&blob.surface_vertices)
-            .chain(&blob.normals)
-            .position(|v| !is_finite(*v));
+        let groups: [(&str, &[Vector]); 4] = [
+            ("position", &blob.points),
+            ("velocity", &blob.velocities),
+            ("surface vertex", &blob.surface_vertices),
+            ("normal", &blob.normals),
+        ];
+        let bad = groups.iter().find_map(|(name, values)| {
+            values
+                .iter()
+                .position(|v| !is_finite(*v))
+                .map(|k| (*name, k))
+        });
         let scalars =
             blob.volume.is_finite() && blob.thickness_scale.is_finite() && is_finite(blob.centroid);
-        let Some(k) = bad.or_else(|| (!scalars).then_some(2 * blob.points.len())) else {
+        let Some((what, k)) = bad.or_else(|| (!scalars).then_some(("surface vertex", 0))) else {
             return;
         };
         let n = blob.points.len();
-        let reason = format!(
-            "non-finite {} at control point {}",
-            ["position", "velocity", "surface vertex", "normal"][(k / n).min(3)],
-            k % n
-        );
+        let reason = if what == "surface vertex" && blob.rest.drivers().is_some() {
+            format!("non-finite surface vertex {k}")
+        } else {
+            format!("non-finite {what} at control point {k}")
+        };
         log::error!("frf: blob frozen at t = {:.4} s: {reason}", blob.time);
         // The points, velocities and normals as they were before the step, and SV, lambda,
         // volume and centroid rebuilt from them: every output finite and consistent.
@@ -757,7 +762,7 @@ impl FrfPipeline {
             && is_finite(blob.centroid);
         if !rebuilt {
             // The laws themselves break: SV falls onto SC.
-            blob.surface_vertices.copy_from_slice(&blob.points);
+            flatten_surface(blob);
             blob.lambda.iter_mut().for_each(|l| *l = 1.0);
             blob.thickness_scale = 1.0;
             blob.volume = 0.0;
@@ -1023,7 +1028,35 @@ pub(crate) struct RebuildScratch {
     u: Vec<V64>,
     w: Vec<V64>,
     per_point: Vec<(Real, Vector)>,
+    /// A finer SV's (P_f, K_f before the thickness scale).
+    fine: Vec<(Vector, Vector)>,
     chunks: Vec<Moments>,
+}
+
+/// A finer SV vertex's base point and unit normal, from its control triangle.
+#[inline]
+fn drive(d: crate::SurfaceDriver, points: &[Vector], normals: &[Vector]) -> (Vector, Vector) {
+    let [a, b, c] = d.points.map(|i| i as usize);
+    let [wa, wb, wc] = d.weights;
+    let q = points[a] * wa + points[b] * wb + points[c] * wc;
+    let n = (normals[a] * wa + normals[b] * wb + normals[c] * wc).normalize_or(UP);
+    (q, n)
+}
+
+/// SV laid flat onto SC (`K = 0`): what a rebuild that broke leaves.
+fn flatten_surface(blob: &mut Blob) {
+    match blob.rest.drivers() {
+        Some(drivers) => {
+            blob.surface_base.clear();
+            for (v, d) in blob.surface_vertices.iter_mut().zip(drivers) {
+                *v = drive(*d, &blob.points, &blob.normals).0;
+                blob.surface_base.push(*v);
+            }
+            blob.control_surface.clear();
+            blob.control_surface.extend_from_slice(&blob.points);
+        }
+        None => blob.surface_vertices.copy_from_slice(&blob.points),
+    }
 }
 
 /// Steps 10-11 and the volume correction: lambda from the redistribution law, K = lambda CV N,
@@ -1054,18 +1087,36 @@ fn rebuild<E: Exec<()>>(blob: &mut Blob, scratch: &mut RebuildScratch) {
         let lambda = law.lambda(points[i].y, y_min, y_max);
         (lambda, normals[i] * (lambda * cv[i]))
     });
-    scratch.u.clear();
-    scratch.w.clear();
-    for (q, (_, k)) in blob.points.iter().zip(&scratch.per_point) {
-        scratch
-            .u
-            .push([q.x as f64 - o[0], q.y as f64 - o[1], q.z as f64 - o[2]]);
-        scratch.w.push([k.x as f64, k.y as f64, k.z as f64]);
-    }
     for (l, (lambda, _)) in blob.lambda.iter_mut().zip(&scratch.per_point) {
         *l = *lambda;
     }
-    let tris = blob.rest.triangles();
+    scratch.u.clear();
+    scratch.w.clear();
+    if let Some(drivers) = blob.rest.drivers() {
+        // A finer SV: P_f and N_f interpolated from the control points, lambda from P_f's
+        // height (the law is not linear), K_f = lambda CV_f N_f with SV's own rest thickness.
+        let cvf = blob.rest.surface_thickness();
+        E::map(&(), drivers.len(), &mut scratch.fine, |_, f| {
+            let (q, k) = drive(drivers[f], points, normals);
+            let lambda = law.lambda(q.y, y_min, y_max);
+            (q, k * (lambda * cvf[f]))
+        });
+        for (q, k) in &scratch.fine {
+            scratch
+                .u
+                .push([q.x as f64 - o[0], q.y as f64 - o[1], q.z as f64 - o[2]]);
+            scratch.w.push([k.x as f64, k.y as f64, k.z as f64]);
+        }
+    } else {
+        for (q, (_, k)) in blob.points.iter().zip(&scratch.per_point) {
+            scratch
+                .u
+                .push([q.x as f64 - o[0], q.y as f64 - o[1], q.z as f64 - o[2]]);
+            scratch.w.push([k.x as f64, k.y as f64, k.z as f64]);
+        }
+    }
+    // The volume sums run over SV's mesh (the finer one, against its interpolated base).
+    let tris = blob.rest.surface_triangles();
     let (u, w) = (&scratch.u, &scratch.w);
     E::map(
         &(),
@@ -1082,7 +1133,7 @@ fn rebuild<E: Exec<()>>(blob: &mut Blob, scratch: &mut RebuildScratch) {
     }
     // The skirt along the rim: quads V_b, V_a, P_a, P_b as two triangles.
     let zero = [0.0; 3];
-    for &[a, b] in blob.rest.boundary() {
+    for &[a, b] in blob.rest.surface_boundary() {
         let (a, b) = (a as usize, b as usize);
         m.tet([u[b], u[a], u[a]], [w[b], w[a], zero], false);
         m.tet([u[b], u[a], u[b]], [w[b], zero, zero], false);
@@ -1101,13 +1152,25 @@ fn rebuild<E: Exec<()>>(blob: &mut Blob, scratch: &mut RebuildScratch) {
         1.0
     };
     blob.thickness_scale = scale;
-    for ((v, q), (_, k)) in blob
-        .surface_vertices
-        .iter_mut()
-        .zip(&blob.points)
-        .zip(&scratch.per_point)
-    {
-        *v = *q + *k * scale;
+    if blob.rest.drivers().is_some() {
+        blob.surface_base.clear();
+        blob.control_surface.clear();
+        for (v, (q, k)) in blob.surface_vertices.iter_mut().zip(&scratch.fine) {
+            *v = *q + *k * scale;
+            blob.surface_base.push(*q);
+        }
+        for (q, (_, k)) in blob.points.iter().zip(&scratch.per_point) {
+            blob.control_surface.push(*q + *k * scale);
+        }
+    } else {
+        for ((v, q), (_, k)) in blob
+            .surface_vertices
+            .iter_mut()
+            .zip(&blob.points)
+            .zip(&scratch.per_point)
+        {
+            *v = *q + *k * scale;
+        }
     }
     let c = scale as f64;
     let volume = crate::volume::eval(&m.vol, c);

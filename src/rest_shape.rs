@@ -4,6 +4,11 @@
 //! projected straight down onto that plane is its control point P_i, and `CV_i = |V_i - P_i|`
 //! is its rest thickness. A mesh whose projection is not one-to-one is not a cap and is
 //! refused, with the offending vertices named.
+//!
+//! A rest shape may also carry a finer surface mesh driven by a coarser control mesh
+//! ([`RestShape::from_meshes`], [`RestShape::coarse_cap`]): fewer control points than SV
+//! vertices, each SV vertex following the control points of one control triangle by fixed
+//! barycentric weights (see [`SurfaceDriver`]).
 
 use crate::error::{MeshFileError, SetupError};
 use crate::math::{Real, Vector, UP};
@@ -32,6 +37,36 @@ pub struct RestShape {
     spacing: Real,
     radius: Real,
     mean_distance: OnceLock<Real>,
+    /// The finer SV the control mesh drives, if there is one.
+    surface: Option<SurfaceMesh>,
+}
+
+/// How one vertex of a finer SV follows the control points: its base point is
+/// `sum weights[k] P[points[k]]`, its normal the same blend of the control points' normals.
+/// The weights are the barycentric coordinates of the vertex's rest projection in the control
+/// triangle under it; a vertex just outside the control footprint (a control rim polygon
+/// inscribed in a finer rim) takes the nearest control triangle's coordinates extended past its
+/// edge (one weight negative), which still reproduce its rest projection exactly and keep it on
+/// any plane the three control points lie on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceDriver {
+    /// The control triangle's three control points.
+    pub points: [u32; 3],
+    /// Their weights (summing to 1; dimensionless).
+    pub weights: [Real; 3],
+    /// How far outside the control footprint the vertex's rest projection lies (0 inside), m.
+    pub outside: Real,
+}
+
+/// A finer SV than the control mesh, with what the inverse setup derived for it.
+#[derive(Debug)]
+struct SurfaceMesh {
+    vertices: Vec<Vector>,
+    thickness: Vec<Real>,
+    triangles: Vec<[u32; 3]>,
+    uvs: Option<Vec<[f32; 2]>>,
+    boundary: Vec<[u32; 2]>,
+    drivers: Vec<SurfaceDriver>,
 }
 
 impl RestShape {
@@ -43,6 +78,16 @@ impl RestShape {
         positions: &[Vector],
         triangles: &[[u32; 3]],
         uvs: Option<Vec<[f32; 2]>>,
+    ) -> Result<Self, SetupError> {
+        Self::setup(positions, triangles, uvs, frame(positions))
+    }
+
+    /// The inverse setup of a rest mesh in the frame whose origin is `centre` (m).
+    fn setup(
+        positions: &[Vector],
+        triangles: &[[u32; 3]],
+        uvs: Option<Vec<[f32; 2]>>,
+        centre: Vector,
     ) -> Result<Self, SetupError> {
         let n = positions.len();
         if n < 3 || triangles.is_empty() {
@@ -67,12 +112,6 @@ impl RestShape {
             }
         }
         let uvs = uvs.filter(|u| u.len() == n);
-
-        // Base plane through the lowest vertex; footprint centred on the origin.
-        let y0 = positions
-            .iter()
-            .map(|p| p.y)
-            .fold(Real::INFINITY, Real::min);
         let (mut lo, mut hi) = (
             Vector::splat(Real::INFINITY),
             Vector::splat(-Real::INFINITY),
@@ -81,7 +120,6 @@ impl RestShape {
             lo = lo.min(*p);
             hi = hi.max(*p);
         }
-        let centre = Vector::new(0.5 * (lo.x + hi.x), y0, 0.5 * (lo.z + hi.z));
         let vertices: Vec<Vector> = positions.iter().map(|p| *p - centre).collect();
         let base: Vec<Vector> = vertices
             .iter()
@@ -113,7 +151,91 @@ impl RestShape {
             spacing,
             radius,
             mean_distance: OnceLock::new(),
+            surface: None,
         })
+    }
+
+    /// The inverse setup of a coarse control mesh driving a finer surface mesh (positions in m,
+    /// triangles as vertex indices, optional UVs of the surface mesh): the blob's control
+    /// points are the control mesh's, its visible SV the surface mesh's, each SV vertex
+    /// following the control triangle under it (see [`SurfaceDriver`]). Both must be caps;
+    /// they are moved together so the lower of their base planes is y = 0 and their joint
+    /// footprint is centred on the origin. The surface mesh's rest positions give its rest
+    /// thicknesses, and the rest volume is the surface mesh's.
+    ///
+    /// The footprints must match: no surface vertex may lie farther outside the control
+    /// footprint, and no control point farther outside the surface footprint, than the
+    /// control points' mean spacing ([`SetupError::FootprintMismatch`] names the first
+    /// that does). Errors in the surface mesh itself come as [`SetupError::SurfaceMesh`].
+    ///
+    /// ```
+    /// use frf::{generate::cap_mesh, RestShape, Vector};
+    /// let to_v = |m: &frf::generate::GeneratedMesh| -> Vec<Vector> {
+    ///     m.positions.iter().map(|p| Vector::new(p[0], p[1], p[2])).collect()
+    /// };
+    /// let (coarse, fine) = (cap_mesh(1.0, 0.5, 4, 61), cap_mesh(1.0, 0.5, 14, 801));
+    /// let rest = RestShape::from_meshes(
+    ///     &to_v(&coarse), &coarse.triangles, &to_v(&fine), &fine.triangles, Some(fine.uvs),
+    /// )
+    /// .unwrap();
+    /// assert_eq!((rest.len(), rest.surface_len()), (61, 801));
+    /// ```
+    pub fn from_meshes(
+        control_positions: &[Vector],
+        control_triangles: &[[u32; 3]],
+        surface_positions: &[Vector],
+        surface_triangles: &[[u32; 3]],
+        surface_uvs: Option<Vec<[f32; 2]>>,
+    ) -> Result<Self, SetupError> {
+        let all: Vec<Vector> = control_positions
+            .iter()
+            .chain(surface_positions)
+            .copied()
+            .filter(|p| crate::math::is_finite(*p))
+            .collect();
+        let centre = frame(&all);
+        let mut rest = Self::setup(control_positions, control_triangles, None, centre)?;
+        let fine = Self::setup(surface_positions, surface_triangles, surface_uvs, centre)
+            .map_err(|e| SetupError::SurfaceMesh(Box::new(e)))?;
+        let limit = rest.spacing;
+        let drivers = locate(&fine.base, &rest.base, &rest.triangles);
+        if let Some((vertex, d)) = drivers
+            .iter()
+            .enumerate()
+            .find(|(_, d)| d.outside > limit)
+            .map(|(i, d)| (i, d.outside))
+        {
+            return Err(SetupError::FootprintMismatch {
+                mesh: "surface",
+                vertex,
+                distance: d,
+                limit,
+            });
+        }
+        let back = locate(&rest.base, &fine.base, &fine.triangles);
+        if let Some((vertex, d)) = back
+            .iter()
+            .enumerate()
+            .find(|(_, d)| d.outside > limit)
+            .map(|(i, d)| (i, d.outside))
+        {
+            return Err(SetupError::FootprintMismatch {
+                mesh: "control",
+                vertex,
+                distance: d,
+                limit,
+            });
+        }
+        rest.volume = fine.volume;
+        rest.surface = Some(SurfaceMesh {
+            vertices: fine.vertices,
+            thickness: fine.thickness,
+            triangles: fine.triangles,
+            uvs: fine.uvs,
+            boundary: fine.boundary,
+            drivers,
+        });
+        Ok(rest)
     }
 
     /// The inverse setup of the mesh in an OBJ file (every object merged).
@@ -146,7 +268,46 @@ impl RestShape {
         Self::from_mesh(&pos, &m.triangles, Some(m.uvs))
     }
 
-    /// Number of vertices (= control points).
+    /// The cap of [`RestShape::cap`]`(radius, height, rings, vertex_count)` as the visible SV,
+    /// driven by the coarser cap of `control_rings` rings and `control_points` points (same
+    /// radius and height): the speed knob of fewer control points than SV vertices. The control
+    /// rim polygon is inscribed in the finer rim; the SV vertices just outside it follow the
+    /// nearest control triangle (see [`SurfaceDriver`]).
+    ///
+    /// ```
+    /// use frf::RestShape;
+    /// let rest = RestShape::coarse_cap(1.0, 0.5, 20, 1501, 7, 201).unwrap();
+    /// assert_eq!((rest.len(), rest.surface_len()), (201, 1501));
+    /// let fine = RestShape::cap(1.0, 0.5, 20, 1501).unwrap();
+    /// assert_eq!(rest.volume(), fine.volume()); // the rest volume is the SV's
+    /// ```
+    pub fn coarse_cap(
+        radius: Real,
+        height: Real,
+        rings: usize,
+        vertex_count: usize,
+        control_rings: usize,
+        control_points: usize,
+    ) -> Result<Self, SetupError> {
+        let to_v = |m: &crate::generate::GeneratedMesh| -> Vec<Vector> {
+            m.positions
+                .iter()
+                .map(|p| Vector::new(p[0], p[1], p[2]))
+                .collect()
+        };
+        let fine = crate::generate::cap_mesh(radius, height, rings, vertex_count);
+        let coarse = crate::generate::cap_mesh(radius, height, control_rings, control_points);
+        Self::from_meshes(
+            &to_v(&coarse),
+            &coarse.triangles,
+            &to_v(&fine),
+            &fine.triangles,
+            Some(fine.uvs),
+        )
+    }
+
+    /// Number of control points (= SV vertices, unless a finer surface mesh is driven; see
+    /// [`RestShape::surface_len`]).
     pub fn len(&self) -> usize {
         self.vertices.len()
     }
@@ -156,7 +317,8 @@ impl RestShape {
         self.vertices.is_empty()
     }
 
-    /// The rest mesh SV, base plane at y = 0, footprint centred on the origin, m.
+    /// The control mesh at rest (SV itself unless a finer surface mesh is driven), base plane
+    /// at y = 0, footprint centred on the origin, m.
     pub fn vertices(&self) -> &[Vector] {
         &self.vertices
     }
@@ -171,23 +333,75 @@ impl RestShape {
         &self.thickness
     }
 
-    /// SV's triangles, counter-clockwise seen from above. SC uses them reversed.
+    /// The control mesh's triangles over the control points, counter-clockwise seen from
+    /// above (SV's, unless a finer surface mesh is driven). SC uses them reversed.
     pub fn triangles(&self) -> &[[u32; 3]] {
         &self.triangles
     }
 
-    /// Per-vertex texture coordinates, if the mesh had them.
+    /// The control mesh's per-vertex texture coordinates, if it had them (see
+    /// [`RestShape::surface_uvs`] for SV's).
     pub fn uvs(&self) -> Option<&[[f32; 2]]> {
         self.uvs.as_deref()
     }
 
-    /// SV's boundary edges (the rim), oriented as in SV's triangles. Where a rim vertex has a
-    /// thickness above zero, a skirt along these edges closes SV and SC.
+    /// Number of SV vertices: the surface mesh's, or the control points' without one.
+    pub fn surface_len(&self) -> usize {
+        self.surface
+            .as_ref()
+            .map_or(self.vertices.len(), |s| s.vertices.len())
+    }
+
+    /// SV at rest (the surface mesh's vertices, or the control mesh's without one), in the
+    /// frame of [`RestShape::vertices`], m.
+    pub fn surface_vertices(&self) -> &[Vector] {
+        self.surface
+            .as_ref()
+            .map_or(&self.vertices, |s| &s.vertices)
+    }
+
+    /// SV's rest thicknesses (the surface mesh's vertex heights above the base plane), m.
+    pub fn surface_thickness(&self) -> &[Real] {
+        self.surface
+            .as_ref()
+            .map_or(&self.thickness, |s| &s.thickness)
+    }
+
+    /// SV's triangles over its vertices, counter-clockwise seen from above.
+    pub fn surface_triangles(&self) -> &[[u32; 3]] {
+        self.surface
+            .as_ref()
+            .map_or(&self.triangles, |s| &s.triangles)
+    }
+
+    /// SV's boundary edges (its rim), oriented as in its triangles.
+    pub fn surface_boundary(&self) -> &[[u32; 2]] {
+        self.surface
+            .as_ref()
+            .map_or(&self.boundary, |s| &s.boundary)
+    }
+
+    /// SV's per-vertex texture coordinates, if its mesh had them.
+    pub fn surface_uvs(&self) -> Option<&[[f32; 2]]> {
+        match &self.surface {
+            Some(s) => s.uvs.as_deref(),
+            None => self.uvs.as_deref(),
+        }
+    }
+
+    /// How each SV vertex follows the control points, when a finer surface mesh is driven by
+    /// the control mesh; `None` when SV's vertices are the control points' own.
+    pub fn drivers(&self) -> Option<&[SurfaceDriver]> {
+        self.surface.as_ref().map(|s| s.drivers.as_slice())
+    }
+
+    /// The control mesh's boundary edges (its rim), oriented as in its triangles. Where a rim
+    /// vertex has a thickness above zero, a skirt along the rim closes SV and SC.
     pub fn boundary(&self) -> &[[u32; 2]] {
         &self.boundary
     }
 
-    /// The volume enclosed by SV and SC at rest, m^3.
+    /// The volume enclosed by SV and SC at rest (the surface mesh's, when one is driven), m^3.
     pub fn volume(&self) -> Real {
         self.volume
     }
@@ -222,6 +436,119 @@ impl RestShape {
             (sum / (n * (n - 1) / 2).max(1) as f64) as Real
         })
     }
+}
+
+/// The rest frame's origin: the lowest vertex's height, the footprint's centre.
+fn frame(positions: &[Vector]) -> Vector {
+    let y0 = positions
+        .iter()
+        .map(|p| p.y)
+        .fold(Real::INFINITY, Real::min);
+    let (mut lo, mut hi) = (
+        Vector::splat(Real::INFINITY),
+        Vector::splat(-Real::INFINITY),
+    );
+    for p in positions {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    Vector::new(0.5 * (lo.x + hi.x), y0, 0.5 * (lo.z + hi.z))
+}
+
+/// Barycentric coordinates of (x, z) in the triangle (a, b, c) seen from above, in f64 so a
+/// vertex on an edge comes out on it.
+fn barycentric(q: Vector, a: Vector, b: Vector, c: Vector) -> [f64; 3] {
+    let (ax, az) = (a.x as f64, a.z as f64);
+    let (e1, e2) = (
+        (b.x as f64 - ax, b.z as f64 - az),
+        (c.x as f64 - ax, c.z as f64 - az),
+    );
+    let d = (q.x as f64 - ax, q.z as f64 - az);
+    let det = e1.0 * e2.1 - e1.1 * e2.0;
+    let u = (d.0 * e2.1 - d.1 * e2.0) / det;
+    let v = (e1.0 * d.1 - e1.1 * d.0) / det;
+    [1.0 - u - v, u, v]
+}
+
+/// Horizontal distance from q to the segment a-b.
+fn segment_distance(q: Vector, a: Vector, b: Vector) -> Real {
+    let (ab, aq) = (
+        Vector::new(b.x - a.x, 0.0, b.z - a.z),
+        Vector::new(q.x - a.x, 0.0, q.z - a.z),
+    );
+    let t = (aq.dot(ab) / ab.length_squared().max(Real::MIN_POSITIVE)).clamp(0.0, 1.0);
+    (aq - ab * t).length()
+}
+
+/// For every point `q` (projected), the triangle of `tris` over `base` it follows: the one
+/// containing it (the most interior, for a point on an edge; the lowest index on a tie), or,
+/// outside them all, the nearest (its distance in [`SurfaceDriver::outside`]). Triangles are
+/// bucketed on a grid of their bounds, so this is about linear in the points.
+fn locate(points: &[Vector], base: &[Vector], tris: &[[u32; 3]]) -> Vec<SurfaceDriver> {
+    let (mut lo, mut hi) = (
+        Vector::splat(Real::INFINITY),
+        Vector::splat(-Real::INFINITY),
+    );
+    for p in base {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    let cells = (tris.len() as f64).sqrt().ceil().max(1.0) as usize;
+    let size = ((hi.x - lo.x).max(hi.z - lo.z) / cells as Real).max(1e-6);
+    let cell_of = |x: Real, z: Real| {
+        let i = (((x - lo.x) / size).floor().max(0.0) as usize).min(cells - 1);
+        let j = (((z - lo.z) / size).floor().max(0.0) as usize).min(cells - 1);
+        (i, j)
+    };
+    let mut grid: Vec<Vec<u32>> = vec![Vec::new(); cells * cells];
+    for (t, tri) in tris.iter().enumerate() {
+        let [a, b, c] = tri.map(|i| base[i as usize]);
+        let (i0, j0) = cell_of(a.x.min(b.x).min(c.x), a.z.min(b.z).min(c.z));
+        let (i1, j1) = cell_of(a.x.max(b.x).max(c.x), a.z.max(b.z).max(c.z));
+        for i in i0..=i1 {
+            for j in j0..=j1 {
+                grid[i * cells + j].push(t as u32);
+            }
+        }
+    }
+    let driver = |t: usize, w: [f64; 3], outside: Real| SurfaceDriver {
+        points: tris[t],
+        weights: w.map(|x| x as Real),
+        outside,
+    };
+    points
+        .iter()
+        .map(|&q| {
+            let (i, j) = cell_of(q.x, q.z);
+            let mut best: Option<(usize, [f64; 3])> = None;
+            for &t in &grid[i * cells + j] {
+                let t = t as usize;
+                let [a, b, c] = tris[t].map(|k| base[k as usize]);
+                let w = barycentric(q, a, b, c);
+                let inner = w[0].min(w[1]).min(w[2]);
+                if inner >= -1e-9 && best.is_none_or(|(_, bw)| inner > bw[0].min(bw[1]).min(bw[2]))
+                {
+                    best = Some((t, w));
+                }
+            }
+            if let Some((t, w)) = best {
+                return driver(t, w, 0.0);
+            }
+            // Outside the footprint: the nearest triangle, by its edges' distance.
+            let (mut t_best, mut d_best) = (0, Real::INFINITY);
+            for (t, tri) in tris.iter().enumerate() {
+                let [a, b, c] = tri.map(|k| base[k as usize]);
+                let d = segment_distance(q, a, b)
+                    .min(segment_distance(q, b, c))
+                    .min(segment_distance(q, c, a));
+                if d < d_best {
+                    (t_best, d_best) = (t, d);
+                }
+            }
+            let [a, b, c] = tris[t_best].map(|k| base[k as usize]);
+            driver(t_best, barycentric(q, a, b, c), d_best)
+        })
+        .collect()
 }
 
 fn check_distinct_projections(base: &[Vector], tol: Real) -> Result<(), SetupError> {

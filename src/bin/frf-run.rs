@@ -187,7 +187,7 @@ fn write_sv(blob: &frf::Blob, path: &Path) -> Result<(), String> {
         path,
         "sv",
         blob.surface_vertices(),
-        blob.rest().uvs(),
+        blob.rest().surface_uvs(),
         blob.triangles(),
     )
     .map_err(|e| e.to_string())

@@ -201,7 +201,7 @@ impl FluidBlob {
                 let pose = world.bodies[*body].position();
                 self.spec
                     .rest
-                    .vertices()
+                    .surface_vertices()
                     .iter()
                     .map(|v| pose.transform_point(*v))
                     .collect()
@@ -258,7 +258,7 @@ impl BlobSet {
                 .angvel(builder.angvel)
                 .ccd_enabled(true),
         );
-        let hull = ColliderBuilder::convex_hull(rest.vertices())
+        let hull = ColliderBuilder::convex_hull(rest.surface_vertices())
             .unwrap_or_else(|| ColliderBuilder::ball(rest.radius().max(1e-3)))
             .mass(builder.params.density * rest.volume())
             .friction(0.0)

@@ -44,11 +44,12 @@ pub(crate) fn immersion(blob: &Blob, collider: &Collider) -> Option<Immersion> {
     let (shape, pose) = (collider.shape(), collider.position());
     let (ps, vs, hs) = (
         blob.control_points(),
-        blob.surface_vertices(),
+        blob.control_surface(),
         blob.velocities(),
     );
     // The SC triangles under the footprint, by their horizontal bounds.
     let tris: Vec<[u32; 3]> = blob
+        .rest()
         .triangles()
         .iter()
         .copied()

@@ -48,9 +48,9 @@ fn unique_edges(triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
 
 /// UVs for a rest shape without any: its base points mapped onto the unit square.
 fn planar_uvs(rest: &RestShape) -> Vec<Vec2> {
-    let base = rest.base_points();
     let r = rest.radius().max(1e-6);
-    base.iter()
+    rest.surface_vertices()
+        .iter()
         .map(|p| Vec2::new(0.5 + 0.5 * p.x / r, 0.5 + 0.5 * p.z / r))
         .collect()
 }
@@ -75,9 +75,9 @@ impl FluidView {
         rest: &RestShape,
         texture: Option<&Path>,
     ) -> Result<Self, RenderError> {
-        let vertices: Vec<Vec3> = rest.vertices().iter().map(|v| v3(*v)).collect();
-        let faces: Vec<[u32; 3]> = rest.triangles().to_vec();
-        let uvs: Vec<Vec2> = match rest.uvs() {
+        let vertices: Vec<Vec3> = rest.surface_vertices().iter().map(|v| v3(*v)).collect();
+        let faces: Vec<[u32; 3]> = rest.surface_triangles().to_vec();
+        let uvs: Vec<Vec2> = match rest.surface_uvs() {
             Some(uv) if uv.len() == vertices.len() => {
                 uv.iter().map(|t| Vec2::new(t[0], 1.0 - t[1])).collect()
             }
