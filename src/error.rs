@@ -87,6 +87,22 @@ pub enum SetupError {
         "the rest mesh is flat: every vertex lies on the base plane, so the blob has no volume"
     )]
     Flat,
+    /// A generated cap's sizes make no cap.
+    #[error(
+        "no cap of radius {radius} m, height {height} m, {rings} rings and {vertex_count} \
+         vertices: radius and height must be > 0 and finite, rings >= 1, and every ring needs \
+         3 vertices (vertex_count at least about 1.25 rings (rings + 1) + 1)"
+    )]
+    CapSize {
+        /// The cap's radius, m.
+        radius: f32,
+        /// Its height, m.
+        height: f32,
+        /// Its ring count.
+        rings: usize,
+        /// Its vertex count.
+        vertex_count: usize,
+    },
     /// The surface mesh a control mesh drives is not a cap (its vertices are named).
     #[error("the surface mesh: {0}")]
     SurfaceMesh(Box<SetupError>),

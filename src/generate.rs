@@ -68,6 +68,20 @@ fn normalize(v: [f32; 3]) -> [f32; 3] {
 /// If `rings == 0`, or if some ring would get fewer than 3 vertices
 /// (`vertex_count` too small for `rings`).
 pub fn cap_ring_counts(rings: usize, vertex_count: usize) -> Vec<usize> {
+    assert!(
+        cap_fits(rings, vertex_count),
+        "cap_mesh: vertex_count {vertex_count} is too small for {rings} rings"
+    );
+    ring_counts(rings, vertex_count)
+}
+
+/// Whether [`cap_ring_counts`] can give `rings` rings of at least 3 vertices from
+/// `vertex_count` vertices.
+pub fn cap_fits(rings: usize, vertex_count: usize) -> bool {
+    rings >= 1 && vertex_count >= 1 && ring_counts(rings, vertex_count).iter().all(|&n| n >= 3)
+}
+
+fn ring_counts(rings: usize, vertex_count: usize) -> Vec<usize> {
     assert!(rings >= 1, "cap_mesh needs at least one ring");
     assert!(vertex_count >= 1, "cap_mesh needs at least the apex vertex");
     let rest = (vertex_count - 1) as f64;
@@ -76,11 +90,7 @@ pub fn cap_ring_counts(rings: usize, vertex_count: usize) -> Vec<usize> {
     let sum: i64 = counts.iter().sum();
     let residue = rest as i64 - sum;
     *counts.last_mut().expect("rings >= 1") += residue;
-    assert!(
-        counts.iter().all(|&n| n >= 3),
-        "cap_mesh: vertex_count {vertex_count} is too small for {rings} rings (ring counts {counts:?})"
-    );
-    counts.into_iter().map(|n| n as usize).collect()
+    counts.into_iter().map(|n| n.max(0) as usize).collect()
 }
 
 /// Angular offset, as a fraction of one angular step, of ring `k` holding `n`

@@ -1246,4 +1246,52 @@ mod tests {
         );
         assert!((crate::volume::eval(&poly, 1.0) / v as f64 - 1.0).abs() < 1e-5);
     }
+    /// With a finer SV driven by coarser control points, the one-pass volume and centroid are
+    /// the direct sums over the fine SV, its interpolated base and the skirt on its rim; and a
+    /// rebuild that breaks lays the fine SV flat onto its base (finite, volume 0).
+    #[test]
+    fn a_driven_fine_sv_sums_its_own_mesh() {
+        use crate::{BlobBuilder, ParrySurface, RestShape};
+        use std::sync::Arc;
+        let ground = ParrySurface::heightfield(
+            crate::terrain::heightfield_from_fn(40.0, 40.0, 81, 81, |x, z| {
+                -0.5 * x + 0.3 * (0.7 * z).sin()
+            })
+            .unwrap(),
+        );
+        let rest = Arc::new(RestShape::coarse_cap(1.0, 0.5, 14, 801, 5, 100).unwrap());
+        let mut blob = BlobBuilder::new(rest.clone())
+            .position(Vector::new(0.0, 30.0, 0.0))
+            .build(&ground)
+            .unwrap();
+        let mut pipe = FrfPipeline::new();
+        for _ in 0..90 {
+            pipe.step(&mut blob, &ground, Vector::new(0.0, -9.81, 0.0), 1.0 / 60.0);
+        }
+        let (v, c) = crate::volume::volume_and_centroid(
+            blob.surface_base(),
+            &blob.surface_vertices,
+            rest.surface_triangles(),
+            rest.surface_boundary(),
+        );
+        assert!(
+            (blob.volume() / v - 1.0).abs() < 1e-5,
+            "{} {v}",
+            blob.volume()
+        );
+        assert!(
+            (v / rest.volume() - 1.0).abs() < 1e-5,
+            "{v} {}",
+            rest.volume()
+        );
+        assert!(
+            blob.centroid().distance(c) < 1e-5,
+            "{:?} {c:?}",
+            blob.centroid()
+        );
+        assert_eq!(blob.control_surface().len(), 100);
+        flatten_surface(&mut blob);
+        assert_eq!(blob.surface_vertices(), blob.surface_base());
+        assert_eq!(blob.max_thickness(), 0.0);
+    }
 }

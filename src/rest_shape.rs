@@ -250,15 +250,51 @@ impl RestShape {
         })
     }
 
+    /// [`RestShape::from_meshes`] of a control mesh and a surface mesh in OBJ files (each
+    /// with every object merged; the surface mesh's UVs are kept). An error names the file
+    /// whose vertices it names, with their OBJ lines.
+    pub fn from_objs(control: &Path, surface: &Path) -> Result<Self, MeshFileError> {
+        let c = crate::io::obj::load_obj_mesh(control)?;
+        let s = crate::io::obj::load_obj_mesh(surface)?;
+        Self::from_meshes(
+            &c.positions,
+            &c.triangles,
+            &s.positions,
+            &s.triangles,
+            s.uvs.clone(),
+        )
+        .map_err(|source| {
+            let on_surface = matches!(
+                source,
+                SetupError::SurfaceMesh(_)
+                    | SetupError::FootprintMismatch {
+                        mesh: "surface",
+                        ..
+                    }
+            );
+            let (file, mesh) = if on_surface {
+                (surface, &s)
+            } else {
+                (control, &c)
+            };
+            MeshFileError::Setup {
+                file: file.to_path_buf(),
+                locations: mesh.locate(&source.vertices()),
+                source,
+            }
+        })
+    }
+
     /// An ellipsoidal cap of `radius` and `height` m with `rings` rings holding vertex counts
     /// in proportion to their radius, `vertex_count` vertices in all (the seed's `fluido.obj`
-    /// is `cap(1.0, 0.5, 7, 201)`).
+    /// is `cap(1.0, 0.5, 7, 201)`). Sizes that make no cap are a [`SetupError::CapSize`].
     pub fn cap(
         radius: Real,
         height: Real,
         rings: usize,
         vertex_count: usize,
     ) -> Result<Self, SetupError> {
+        check_cap(radius, height, rings, vertex_count)?;
         let m = crate::generate::cap_mesh(radius, height, rings, vertex_count);
         let pos: Vec<Vector> = m
             .positions
@@ -295,6 +331,8 @@ impl RestShape {
                 .map(|p| Vector::new(p[0], p[1], p[2]))
                 .collect()
         };
+        check_cap(radius, height, rings, vertex_count)?;
+        check_cap(radius, height, control_rings, control_points)?;
         let fine = crate::generate::cap_mesh(radius, height, rings, vertex_count);
         let coarse = crate::generate::cap_mesh(radius, height, control_rings, control_points);
         Self::from_meshes(
@@ -434,6 +472,26 @@ impl RestShape {
                 }
             }
             (sum / (n * (n - 1) / 2).max(1) as f64) as Real
+        })
+    }
+}
+
+/// The sizes `generate::cap_mesh` accepts.
+fn check_cap(
+    radius: Real,
+    height: Real,
+    rings: usize,
+    vertex_count: usize,
+) -> Result<(), SetupError> {
+    let positive = |x: Real| x > 0.0 && x.is_finite();
+    if positive(radius) && positive(height) && crate::generate::cap_fits(rings, vertex_count) {
+        Ok(())
+    } else {
+        Err(SetupError::CapSize {
+            radius,
+            height,
+            rings,
+            vertex_count,
         })
     }
 }

@@ -9,10 +9,17 @@
 //! terrain = incline          # flat | incline | bowl | hump | parametric | a path to an OBJ
 //! terrain.angle = 30         # degrees
 //! fluid = cap                # cap, or a path to an OBJ rest mesh (its .info is read if present)
+//! cap.control_points = 201   # fewer control points than SV vertices (0, the default: as many)
 //! fluid.adhesion = 0.9       # any fluid parameter, prefixed with `fluid.`
 //! blob.position = 0, 0, 0    # m
 //! duration = 10              # s
 //! ```
+//!
+//! A coarser SC can drive a finer SV (the speed knob of [`RestShape::coarse_cap`]): in a scene
+//! file, `cap.control_points` (and optionally `cap.control_rings`, by default the cap's rings
+//! scaled by the square root of the point ratio) for a cap, or `control_mesh = PATH.obj` for an
+//! OBJ fluid; in `Data/config.txt`, `control_mesh = PATH.obj` beside `fluid`. The control mesh
+//! must be a cap covering the fluid mesh's footprint (see [`RestShape::from_meshes`]).
 
 use crate::error::ConfigError;
 use crate::io::config::{ConfigFile, ConfigLine};
@@ -125,6 +132,7 @@ pub const CONFIG_KEYS: &[&str] = &[
     "gravity",
     "launch_position",
     "launch_velocity",
+    "control_mesh",
     "dt",
     "duration",
     "report_interval",
@@ -166,6 +174,9 @@ const SCENE_KEYS: &[&str] = &[
     "cap.height",
     "cap.rings",
     "cap.points",
+    "cap.control_points",
+    "cap.control_rings",
+    "control_mesh",
     "blob.position",
     "blob.velocity",
     "gravity",
@@ -250,6 +261,30 @@ impl Default for RunSettings {
 }
 
 impl RunSettings {
+    /// The scene of these run settings.
+    fn scene(
+        self,
+        terrain: TerrainSpec,
+        surface: ParrySurface,
+        fluid_mesh: Option<PathBuf>,
+        rest: Arc<RestShape>,
+        params: FluidParams,
+    ) -> Scene {
+        Scene {
+            terrain,
+            surface,
+            fluid_mesh,
+            rest,
+            params,
+            position: self.position,
+            velocity: self.velocity,
+            gravity: self.gravity,
+            dt: self.dt,
+            duration: self.duration,
+            report_interval: self.report_interval,
+        }
+    }
+
     /// Reads a run key; false if `key` is not one.
     fn read(&mut self, f: &ConfigFile, l: &ConfigLine, key: &str) -> Result<bool, ConfigError> {
         match key {
@@ -320,13 +355,19 @@ pub fn read_terrain_info(path: &Path, mesh: &Path) -> Result<TerrainSpec, Config
     }
 }
 
-/// The fluid's rest shape and parameters from an OBJ and its `.info` file (if present).
+/// The fluid's rest shape and parameters from an OBJ and its `.info` file (if present),
+/// driven by the control mesh the `control` line names, if any.
 fn fluid_from_mesh(
     f: &ConfigFile,
     l: &ConfigLine,
+    control: Option<&ConfigLine>,
 ) -> Result<(PathBuf, Arc<RestShape>, FluidParams), ConfigError> {
     let mesh = f.resolve(&l.value);
-    let rest = RestShape::from_obj(&mesh).map_err(|e| reference_error(f, l, e.to_string()))?;
+    let rest = match control {
+        Some(c) => RestShape::from_objs(&f.resolve(&c.value), &mesh)
+            .map_err(|e| reference_error(f, c, e.to_string()))?,
+        None => RestShape::from_obj(&mesh).map_err(|e| reference_error(f, l, e.to_string()))?,
+    };
     let info = PathBuf::from(format!("{}.info", mesh.display()));
     let params = if info.exists() {
         crate::io::config::read_fluid_params(&info, &FluidParams::default())?
@@ -341,14 +382,15 @@ impl Scene {
     pub fn from_config(path: &Path) -> Result<Self, ConfigError> {
         let f = ConfigFile::read(path)?;
         let mut run = RunSettings::default();
-        let mut fluid = None;
+        let (mut fluid, mut control) = (None, None);
         let mut terrain = None;
         for l in &f.lines {
             if run.read(&f, l, &l.key)? {
                 continue;
             }
             match l.key.as_str() {
-                "fluid" => fluid = Some(fluid_from_mesh(&f, l)?),
+                "fluid" => fluid = Some(l),
+                "control_mesh" => control = Some(l),
                 "terrain" => {
                     let mesh = f.resolve(&l.value);
                     let info = PathBuf::from(format!("{}.info", mesh.display()));
@@ -367,22 +409,11 @@ impl Scene {
             line: 0,
             message: format!("`{key}` is not set"),
         };
-        let (fluid_mesh, rest, params) = fluid.ok_or_else(|| missing("fluid"))?;
+        let fluid = fluid.ok_or_else(|| missing("fluid"))?;
+        let (fluid_mesh, rest, params) = fluid_from_mesh(&f, fluid, control)?;
         let (terrain, line) = terrain.ok_or_else(|| missing("terrain"))?;
         let surface = terrain.build().map_err(|m| reference_error(&f, line, m))?;
-        Ok(Self {
-            terrain,
-            surface,
-            fluid_mesh: Some(fluid_mesh),
-            rest,
-            params,
-            position: run.position,
-            velocity: run.velocity,
-            gravity: run.gravity,
-            dt: run.dt,
-            duration: run.duration,
-            report_interval: run.report_interval,
-        })
+        Ok(run.scene(terrain, surface, Some(fluid_mesh), rest, params))
     }
 
     /// Loads a one-file scene description (see the module docs).
@@ -390,7 +421,8 @@ impl Scene {
         let f = ConfigFile::read(path)?;
         let mut run = RunSettings::default();
         let mut cap = (1.0, 0.5, 7usize, 201usize);
-        let mut fluid_line = None;
+        let (mut control_points, mut control_rings) = (0usize, None);
+        let (mut fluid_line, mut control) = (None, None);
         let (mut size, mut y, mut angle, mut fall) = (60.0, 0.0, 30.0, 0.0);
         let (mut curvature, mut height, mut width) = (0.2, 0.8, 1.0);
         let mut kind = None;
@@ -412,6 +444,9 @@ impl Scene {
                 "cap.height" => cap.1 = positive(&f, l)?,
                 "cap.rings" => cap.2 = count(&f, l)?,
                 "cap.points" => cap.3 = count(&f, l)?,
+                "cap.control_points" => control_points = count(&f, l)?,
+                "cap.control_rings" => control_rings = Some(count(&f, l)?),
+                "control_mesh" => control = Some(l),
                 k if k.starts_with("fluid.") && FluidParams::is_key(&k[6..]) => {}
                 _ => {
                     let mut known: Vec<String> = SCENE_KEYS.iter().map(|s| s.to_string()).collect();
@@ -461,31 +496,37 @@ impl Scene {
             .map_err(|m| reference_error(&f, kind.unwrap_or(&f.lines[0]), m))?;
         let (fluid_mesh, rest, base) = match fluid_line {
             Some(l) if l.value != "cap" => {
-                let (m, r, p) = fluid_from_mesh(&f, l)?;
+                let (m, r, p) = fluid_from_mesh(&f, l, control)?;
                 (Some(m), r, p)
             }
             other => {
-                let rest =
-                    RestShape::cap(cap.0, cap.1, cap.2.max(1), cap.3.max(4)).map_err(|e| {
+                if let Some(c) = control {
+                    return Err(value_error(
+                        &f,
+                        c,
+                        "drives an OBJ fluid mesh; for `fluid = cap` use `cap.control_points`",
+                    ));
+                }
+                let (rings, points) = (cap.2.max(1), cap.3.max(4));
+                let rest = if control_points > 0 {
+                    let l = f.get("cap.control_points").expect("read from the file");
+                    // The same ring spacing as the SV's, by default.
+                    let ratio = (control_points as f64 / points as f64).sqrt();
+                    let c_rings = control_rings
+                        .unwrap_or(((rings as f64 * ratio).round() as usize).max(1))
+                        .max(1);
+                    RestShape::coarse_cap(cap.0, cap.1, rings, points, c_rings, control_points)
+                        .map_err(|e| reference_error(&f, l, e.to_string()))?
+                } else {
+                    RestShape::cap(cap.0, cap.1, rings, points).map_err(|e| {
                         reference_error(&f, other.unwrap_or(&f.lines[0]), e.to_string())
-                    })?;
+                    })?
+                };
                 (None, Arc::new(rest), FluidParams::default())
             }
         };
         let params = f.fluid_params(&base, "fluid.", false)?;
-        Ok(Self {
-            terrain,
-            surface,
-            fluid_mesh,
-            rest,
-            params,
-            position: run.position,
-            velocity: run.velocity,
-            gravity: run.gravity,
-            dt: run.dt,
-            duration: run.duration,
-            report_interval: run.report_interval,
-        })
+        Ok(run.scene(terrain, surface, fluid_mesh, rest, params))
     }
 
     /// Loads either kind: a `.scene` file, or a `config.txt`.

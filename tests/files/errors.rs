@@ -121,3 +121,80 @@ fn config_txt_errors_name_file_and_line() {
         "{e}"
     );
 }
+
+/// The coarse-SC keys: `cap.control_points` in a scene file and `control_mesh` in a scene file
+/// or `Data/config.txt` give a blob with fewer control points than SV vertices; a control mesh
+/// for a cap, a cap too small for its rings, and a control mesh whose footprint does not
+/// cover the fluid's are errors naming the file and line (and, for the mesh, the file and the
+/// OBJ vertex).
+#[test]
+fn coarse_sc_keys_drive_a_finer_sv_and_bad_ones_are_named() {
+    let dir = crate::scratch("coarse");
+    let p = crate::write(&dir, "a.scene", "fluid = cap\ncap.control_points = 61\n");
+    let s = Scene::from_scene_file(&p).unwrap();
+    assert_eq!((s.rest.len(), s.rest.surface_len()), (61, 201));
+    let b = s.blob().unwrap();
+    assert_eq!((b.len(), b.surface_vertices().len()), (61, 201));
+
+    let to_v = |m: &frf::generate::GeneratedMesh| -> Vec<frf::Vector> {
+        m.positions
+            .iter()
+            .map(|p| frf::Vector::new(p[0], p[1], p[2]))
+            .collect()
+    };
+    let c = frf::generate::cap_mesh(1.0, 0.5, 4, 61);
+    let coarse = dir.join("coarse.obj");
+    frf::io::obj::write_obj(&coarse, "c", &to_v(&c), None, &c.triangles).unwrap();
+    let fluido = crate::root().join("Data/fluido.obj");
+    let text = format!(
+        "fluid = {}\ncontrol_mesh = {}\n",
+        fluido.display(),
+        coarse.display()
+    );
+    let s = Scene::from_scene_file(&crate::write(&dir, "b.scene", &text)).unwrap();
+    assert_eq!((s.rest.len(), s.rest.surface_len()), (61, 201));
+    let text = format!(
+        "fluid = {}\nterrain = {}\ncontrol_mesh = {}\n",
+        fluido.display(),
+        crate::root().join("Data/terreno.obj").display(),
+        coarse.display()
+    );
+    let s = Scene::from_config(&crate::write(&dir, "config.txt", &text)).unwrap();
+    assert_eq!((s.rest.len(), s.rest.surface_len()), (61, 201));
+
+    let text = format!("fluid = cap\ncontrol_mesh = {}\n", coarse.display());
+    let e = Scene::from_scene_file(&crate::write(&dir, "c.scene", &text))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("c.scene:2") && e.contains("cap.control_points"),
+        "{e}"
+    );
+
+    let p = crate::write(
+        &dir,
+        "d.scene",
+        "cap.control_points = 5\ncap.control_rings = 3\n",
+    );
+    let e = Scene::from_scene_file(&p).unwrap_err().to_string();
+    assert!(e.contains("d.scene:1") && e.contains("3 rings"), "{e}");
+
+    let w = frf::generate::cap_mesh(2.0, 0.5, 4, 61);
+    let wide = dir.join("wide.obj");
+    frf::io::obj::write_obj(&wide, "w", &to_v(&w), None, &w.triangles).unwrap();
+    let text = format!(
+        "fluid = {}\ncontrol_mesh = {}\n",
+        fluido.display(),
+        wide.display()
+    );
+    let e = Scene::from_scene_file(&crate::write(&dir, "e.scene", &text))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("e.scene:2")
+            && e.contains("wide.obj")
+            && e.contains("mismatched footprints: control mesh vertex")
+            && e.contains("OBJ vertex"),
+        "{e}"
+    );
+}

@@ -42,6 +42,35 @@ mod with_rayon {
         }
     }
 
+    /// 400 control points driving a 3000-vertex SV on the bumpy ground: the parallel
+    /// interpolation pass and volume sums give bitwise the serial SV, volume and thickness
+    /// scale after every one of 20 frames.
+    #[test]
+    fn a_coarse_sc_driving_a_fine_sv_in_parallel_is_bitwise_serial() {
+        let ground = field(60.0, 129, |x, z| {
+            0.4 * (0.3 * x).sin() + 0.3 * (0.25 * z).cos() - 0.3 * x
+        });
+        let rest = Arc::new(RestShape::coarse_cap(3.9, 0.9, 27, 3000, 10, 400).unwrap());
+        let mut a = BlobBuilder::new(rest)
+            .position(Vector::new(0.0, 50.0, 0.0))
+            .build(&ground)
+            .unwrap();
+        let mut b = a.clone();
+        let (mut pa, mut pb) = (FrfPipeline::new(), FrfPipeline::new());
+        for k in 0..20 {
+            pa.step(&mut a, &ground, G, DT);
+            pb.step_parallel(&mut b, &ground, G, DT);
+            assert_eq!(a.surface_vertices().len(), 3000);
+            assert!(
+                a.control_points() == b.control_points()
+                    && a.surface_vertices() == b.surface_vertices()
+                    && a.volume().to_bits() == b.volume().to_bits()
+                    && a.thickness_scale().to_bits() == b.thickness_scale().to_bits(),
+                "parallel differs after frame {k}"
+            );
+        }
+    }
+
     /// Twelve blobs stepped side by side on rayon's threads end with the bits of stepping
     /// them one after the other.
     #[test]
