@@ -5,13 +5,15 @@
 //! 2. scaling over 201, 1 000, 10 000 and 100 000 control points in total, as one large blob
 //!    and as many blobs of 200 points, with the measured growth exponents (and, with
 //!    `--features parallel`, the same on rayon's threads);
-//! 3. sleeping: what a step of a sleeping blob costs against an awake one.
+//! 3. sleeping: what a step of a sleeping blob costs against an awake one;
+//! 4. a coarser SC driving a finer SV: a 3000-vertex SV driven by 201 or 801 control points
+//!    against 3000 control points of its own.
 //!
 //! The targets of issue 5 are judged at the end (MET / MISSED by how much).
 //!
 //! `cargo bench --bench step` runs it all (a few minutes); `-- --quick` is the CI smoke (a few
-//! steps of each case, up to 10 000 points, nothing judged); `-- seed`, `-- scaling` or
-//! `-- sleep` run one part. Timing on a shared machine: each case runs in several batches
+//! steps of each case, up to 10 000 points, nothing judged); `-- seed`, `-- scaling`,
+//! `-- sleep` or `-- coarse` run one part. Timing on a shared machine: each case runs in several batches
 //! (a fresh blob each) and reports the median step of the quietest batch.
 
 use frf::params::{NeighbourSearch, SlopeSampling};
@@ -404,6 +406,54 @@ fn scaling_part(quick: bool, verdicts: &mut Vec<Verdict>) {
     }
 }
 
+/// Part 4: fewer control points than SV vertices. The same 3000-vertex SV (the seed's point
+/// density, radius sqrt(3000/201) m), driven by its own 3000 control points or by a coarser
+/// cap's 801 or 201, sliding down 30 degrees.
+fn coarse_part(quick: bool) {
+    println!("\n## A coarser SC driving a 3000-vertex SV, grid + one ray, sliding down 30 degrees");
+    println!("| control points | SV vertices | median us/step | CPU us/step (mean) | sampling | repulsion | slide | rebuild | rays/step |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    let ground = incline_for(3000);
+    let params = config("grid+ray");
+    let s = (3000.0 / 201.0 as Real).sqrt();
+    let (r, h, rings) = (s, 0.5 * s.sqrt(), ((7.0 * s).round() as usize).max(2));
+    let (batches, steps) = if quick { (1, 2) } else { (5, 100) };
+    for control in [3000usize, 801, 201] {
+        let rest = Arc::new(if control == 3000 {
+            RestShape::cap(r, h, rings, 3000).expect("cap")
+        } else {
+            let c_rings =
+                ((rings as f64 * (control as f64 / 3000.0).sqrt()).round() as usize).max(1);
+            RestShape::coarse_cap(r, h, rings, 3000, c_rings, control).expect("coarse cap")
+        });
+        let t = time_batches(
+            batches,
+            if quick { 1 } else { 10 },
+            steps,
+            || {
+                let blob = BlobBuilder::new(rest.clone())
+                    .params(params.clone())
+                    .position(Vector::new(0.0, 100.0, 0.0))
+                    .build(&ground)
+                    .unwrap();
+                (blob, FrfPipeline::new())
+            },
+            |(blob, pipe)| pipe.step(blob, &ground, G, DT).clone(),
+        );
+        println!(
+            "| {control} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} |",
+            rest.surface_len(),
+            t.median_us,
+            t.cpu_us,
+            t.stages[0],
+            t.stages[1],
+            t.stages[2],
+            t.stages[3],
+            t.rays
+        );
+    }
+}
+
 /// Part 3: a sleeping blob against an awake one at the same rest state.
 fn sleep_part(quick: bool, verdicts: &mut Vec<Verdict>) {
     let ground = ParrySurface::heightfield(terrain::flat(40.0, 40.0, 0.0).unwrap());
@@ -484,6 +534,9 @@ fn main() {
     }
     if run("sleep") {
         sleep_part(quick, &mut verdicts);
+    }
+    if run("coarse") {
+        coarse_part(quick);
     }
     if parts.contains(&"profile") {
         // Not part of the report: 100 000 points in one blob for a profiler, 40 steps.

@@ -214,6 +214,20 @@ fn configs() -> Vec<Config> {
                 p.viscosity = viscosity;
             },
         },
+        Config {
+            name: "coarse-sc-121",
+            what: "a coarser SC: 121 control points (5 rings) driving the scene's SV",
+            frame: 1.0 / 60.0,
+            parallel: false,
+            apply: |_| {},
+        },
+        Config {
+            name: "coarse-sc-61",
+            what: "a coarser SC: 61 control points (4 rings) driving the scene's SV",
+            frame: 1.0 / 60.0,
+            parallel: false,
+            apply: |_| {},
+        },
     ];
     #[cfg(feature = "parallel")]
     c.push(Config {
@@ -224,6 +238,47 @@ fn configs() -> Vec<Config> {
         apply: |_| {},
     });
     c
+}
+
+/// The configurations `coarse-sc-N` change the rest shape, not the parameters: the scene's SV
+/// (the same vertices, so its SV RMS is against the reference run's SV) driven by a cap of N
+/// control points of the same radius and height.
+const COARSE_SC: &str = "coarse-sc-";
+
+/// The rest shape a configuration runs a scene with.
+fn rest_for(scene: &SceneDef, config: &Config) -> Arc<RestShape> {
+    let Some(n) = config
+        .name
+        .strip_prefix(COARSE_SC)
+        .and_then(|n| n.parse::<usize>().ok())
+    else {
+        return scene.rest.clone();
+    };
+    let rest = &scene.rest;
+    let height = rest
+        .surface_thickness()
+        .iter()
+        .copied()
+        .fold(0.0, Real::max);
+    // The seed's ring spacing: 7 rings for 201 points.
+    let rings = ((7.0 * (n as f64 / 201.0).sqrt()).round() as usize).max(1);
+    let c = generate::cap_mesh(rest.radius(), height, rings, n);
+    let control: Vec<Vector> = c
+        .positions
+        .iter()
+        .map(|p| Vector::new(p[0], p[1], p[2]))
+        .collect();
+    let uvs = rest.surface_uvs().map(|u| u.to_vec());
+    Arc::new(
+        RestShape::from_meshes(
+            &control,
+            &c.triangles,
+            rest.surface_vertices(),
+            rest.surface_triangles(),
+            uvs,
+        )
+        .expect("a coarser cap drives the scene's SV"),
+    )
 }
 
 // ------------------------------------------------------------------------------------------
@@ -253,7 +308,7 @@ struct Run {
 fn run(scene: &SceneDef, config: &Config) -> Run {
     let mut params = scene.base.clone();
     (config.apply)(&mut params);
-    let mut blob = BlobBuilder::new(scene.rest.clone())
+    let mut blob = BlobBuilder::new(rest_for(scene, config))
         .params(params)
         .position(scene.position)
         .build(&scene.ground)
