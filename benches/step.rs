@@ -415,7 +415,7 @@ fn coarse_part(quick: bool) {
     println!("|---|---|---|---|---|---|---|---|---|");
     let ground = incline_for(3000);
     let params = config("grid+ray");
-    let s = (3000.0 / 201.0 as Real).sqrt();
+    let s: Real = (3000.0_f32 / 201.0).sqrt();
     let (r, h, rings) = (s, 0.5 * s.sqrt(), ((7.0 * s).round() as usize).max(2));
     let (batches, steps) = if quick { (1, 2) } else { (5, 100) };
     for control in [3000usize, 801, 201] {
