@@ -1061,7 +1061,9 @@ fn flatten_surface(blob: &mut Blob) {
 
 /// Steps 10-11 and the volume correction: lambda from the redistribution law, K = lambda CV N,
 /// V = P + c K with c the scale that keeps the rest volume. The volume and the centroid come
-/// from one pass over the triangles (their polynomials in c), summed in fixed chunks.
+/// from one pass over the triangles (their polynomials in c), summed in fixed chunks. With a
+/// finer SV driven by the control points ([`crate::RestShape::drivers`]), P and N are first
+/// interpolated to its vertices (on the threads with `parallel`), and the sums run over its mesh.
 pub(crate) fn rebuild_surface(blob: &mut Blob) {
     rebuild::<Serial>(blob, &mut RebuildScratch::default());
 }

@@ -816,4 +816,32 @@ mod tests {
         assert!((r.min_distance() - nearest).abs() < 1e-6);
         assert!(r.mean_distance() > r.min_distance());
     }
+    /// A point inside a control triangle gets its barycentric weights; one on an edge shared by
+    /// two triangles one of them (both give it back); one outside the footprint the nearest triangle's weights
+    /// extended past its edge (one negative), which still give back its position, and its
+    /// distance outside.
+    #[test]
+    fn surface_vertices_are_located_in_their_control_triangles() {
+        let (v, t) = square_cap();
+        let base: Vec<Vector> = v.iter().map(|p| Vector::new(p.x, 0.0, p.z)).collect();
+        let tris = orient_upwards(&v, &t).unwrap();
+        let q = [
+            Vector::new(0.5, 0.0, -0.6),
+            Vector::new(0.55, 0.0, -0.475), // halfway from the apex to vertex 1
+            Vector::new(0.0, 0.0, -1.25),
+        ];
+        let d = locate(&q, &base, &tris);
+        for (k, (q, d)) in q.iter().zip(&d).enumerate() {
+            let w = d.weights;
+            let back: Vector = (0..3).map(|j| base[d.points[j] as usize] * w[j]).sum();
+            assert!(back.distance(*q) < 1e-6, "{k}: {back:?}");
+            assert!((w.iter().sum::<Real>() - 1.0).abs() < 1e-6);
+        }
+        assert_eq!(d[0].outside, 0.0);
+        assert!(d[0].weights.iter().all(|&w| w > 0.0));
+        assert_eq!(d[1].outside, 0.0);
+        assert!(d[1].points.contains(&1) && d[1].points.contains(&4));
+        assert!((d[2].outside - 0.25).abs() < 1e-6, "{}", d[2].outside);
+        assert!(d[2].weights.iter().any(|&w| w < 0.0));
+    }
 }
