@@ -264,10 +264,14 @@ pub(crate) fn accumulate(
     pairs
 }
 
-/// [`accumulate`] point by point on rayon's threads: each point sums its own pairs, in the
-/// order of the other point's index, from zero, exactly as the serial search does, so the
-/// forces are bitwise the serial ones. (Each pair is evaluated from both ends: twice the
-/// arithmetic, spread over the threads.)
+/// [`accumulate`] on rayon's threads, each pair evaluated once where it can be. The points are
+/// cut into a few contiguous index ranges, one task each, that owns its range's forces. A task
+/// first subtracts, point by point, the pairs with points below its range (in the order of the
+/// other point's index: these cross pairs are evaluated from both ends), then runs the serial
+/// loop over its own points, applying each pair within the range to both ends and a pair with
+/// a point above the range to its own end only. So every point still sums its pairs in the
+/// order of the other point's index, from its starting value, as [`accumulate`] does: bitwise
+/// the serial forces. Points numbered along the blob (as generated) have few cross pairs.
 #[cfg(feature = "parallel")]
 pub(crate) fn accumulate_parallel(
     points: &[Vector],
@@ -276,6 +280,23 @@ pub(crate) fn accumulate_parallel(
     eps: Real,
     forces: &mut [Vector],
     scratch: &mut RepulsionScratch,
+) -> usize {
+    // A few ranges per thread, so a slow one does not hold the others up; each extra range
+    // adds only the pairs across its ends.
+    let ranges = (rayon::current_num_threads() * 4).clamp(1, points.len().div_ceil(512).max(1));
+    accumulate_in_ranges(points, kernel, search, eps, forces, scratch, ranges)
+}
+
+/// [`accumulate_parallel`] with the points cut into `ranges` index ranges (at least one).
+#[cfg(feature = "parallel")]
+fn accumulate_in_ranges(
+    points: &[Vector],
+    kernel: &dyn RepulsionKernel,
+    search: NeighbourSearch,
+    eps: Real,
+    forces: &mut [Vector],
+    scratch: &mut RepulsionScratch,
+    ranges: usize,
 ) -> usize {
     use rayon::prelude::*;
     let n = points.len();
@@ -288,15 +309,18 @@ pub(crate) fn accumulate_parallel(
         scratch.build(points, reach);
     }
     let grid = &*scratch;
-    let one = |near: &mut Vec<u32>, k: usize, mut f: Vector| -> (Vector, usize) {
+    // The neighbours m of point k with `from <= m < to`, within reach, ascending.
+    let gather = |near: &mut Vec<u32>, k: usize, from: u32, to: u32| {
         near.clear();
         let p = points[k];
         match search {
-            NeighbourSearch::AllPairs => near.extend((0..n as u32).filter(|&m| m as usize != k)),
+            NeighbourSearch::AllPairs => near
+                .extend((from..to).filter(|&m| (p - points[m as usize]).length_squared() < reach2)),
             NeighbourSearch::Grid => {
                 for (a, b) in grid.rows(k) {
                     for &m in &grid.members[a..b] {
-                        if m as usize != k && (p - points[m as usize]).length_squared() < reach2 {
+                        if m >= from && m < to && (p - points[m as usize]).length_squared() < reach2
+                        {
                             near.push(m);
                         }
                     }
@@ -304,34 +328,42 @@ pub(crate) fn accumulate_parallel(
                 insertion_sort(near);
             }
         }
-        let mut count = 0;
-        for &m in near.iter() {
-            let m = m as usize;
-            let (i, j) = (m.min(k), m.max(k));
-            let d = points[i] - points[j];
-            let d2 = d.length_squared();
-            if d2 >= reach2 {
-                continue;
-            }
-            if let Some(v) = pair_force(kernel, eps, i, j, d, d2) {
-                if m < k {
-                    f -= v;
-                } else {
-                    f += v;
-                    count += 1;
+    };
+    let len = n.div_ceil(ranges.max(1)).max(1);
+    forces
+        .par_chunks_mut(len)
+        .enumerate()
+        .map(|(r, own)| {
+            let (lo, hi) = (r * len, r * len + own.len());
+            let mut near = Vec::new();
+            if lo > 0 {
+                for k in lo..hi {
+                    gather(&mut near, k, 0, lo as u32);
+                    for &m in &near {
+                        let m = m as usize;
+                        let d = points[m] - points[k];
+                        if let Some(v) = pair_force(kernel, eps, m, k, d, d.length_squared()) {
+                            own[k - lo] -= v;
+                        }
+                    }
                 }
             }
-        }
-        (f, count)
-    };
-    forces
-        .par_iter_mut()
-        .enumerate()
-        .with_min_len(256)
-        .map_init(Vec::new, |near, (k, out)| {
-            let (f, c) = one(near, k, *out);
-            *out = f;
-            c
+            let mut count = 0;
+            for i in lo..hi {
+                gather(&mut near, i, i as u32 + 1, n as u32);
+                for &j in &near {
+                    let j = j as usize;
+                    let d = points[i] - points[j];
+                    if let Some(f) = pair_force(kernel, eps, i, j, d, d.length_squared()) {
+                        own[i - lo] += f;
+                        if j < hi {
+                            own[j - lo] -= f;
+                        }
+                        count += 1;
+                    }
+                }
+            }
+            count
         })
         .sum()
 }
@@ -451,6 +483,47 @@ mod tests {
         assert!(a[5].length() > 0.0 && a.iter().all(|f| f.is_finite()));
         let total: Vector = a.iter().copied().sum();
         assert!(total.length() < 1e-3, "{total:?}");
+    }
+
+    /// The parallel search cut into any number of index ranges (one, more than the threads,
+    /// more than the points) gives the serial pair count and bits, on a lattice numbered
+    /// along rows (few pairs across ranges) and numbered at random (most pairs across), with
+    /// nonzero starting forces (added to, not overwritten).
+    #[cfg(feature = "parallel")]
+    #[test]
+    fn parallel_ranges_give_the_serial_forces_bitwise() {
+        let kernel = LinearKernel {
+            max_force: 5.0,
+            d_min: 0.05,
+            d_zero: 0.17,
+        };
+        let lattice: Vec<Vector> = (0..500)
+            .map(|k| {
+                let (i, j) = ((k % 25) as Real, (k / 25) as Real);
+                let jit = ((k * 7919) % 101) as Real / 101.0 - 0.5;
+                Vector::new(0.1 * i + 0.02 * jit, 0.01 * jit, 0.1 * j - 0.015 * jit)
+            })
+            .collect();
+        // The same points renumbered by a fixed permutation (k -> 263 k mod 500).
+        let shuffled: Vec<Vector> = (0..500).map(|k| lattice[(263 * k) % 500]).collect();
+        for pts in [&lattice, &shuffled] {
+            let start: Vec<Vector> = (0..pts.len())
+                .map(|k| Vector::new(0.001 * k as Real, -0.5, 0.25))
+                .collect();
+            for search in [NeighbourSearch::AllPairs, NeighbourSearch::Grid] {
+                let mut s = RepulsionScratch::default();
+                let mut a = start.clone();
+                let pa = accumulate(pts, &kernel, search, 1e-6, &mut a, &mut s);
+                assert!(pa > 1000, "{pa}");
+                for ranges in [1, 2, 3, 7, 64, 499, 500, 2000] {
+                    let mut c = start.clone();
+                    let pc =
+                        accumulate_in_ranges(pts, &kernel, search, 1e-6, &mut c, &mut s, ranges);
+                    assert_eq!(pc, pa, "{search:?}, {ranges} ranges");
+                    assert_eq!(bits(&a), bits(&c), "{search:?}, {ranges} ranges");
+                }
+            }
+        }
     }
 
     /// Points spread so thin that a dense array of cells would be too large (two clusters 5 km
