@@ -137,9 +137,13 @@ impl<S: ?Sized + Sync> Exec<S> for Parallel {
         f: F,
     ) {
         use rayon::prelude::*;
+        // About eight pieces per thread: coarse enough that the splitting costs nothing next
+        // to the work, fine enough to even out points that cost more (more rays). A fixed
+        // piece size would leave a few large items (the volume sums' chunks) on one thread.
+        let piece = (n / (8 * rayon::current_num_threads())).max(1);
         (0..n)
             .into_par_iter()
-            .with_min_len(256)
+            .with_min_len(piece)
             .map(|i| f(surface, i))
             .collect_into_vec(out);
     }
