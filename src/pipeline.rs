@@ -632,19 +632,7 @@ impl FrfPipeline {
                 };
                 slide_point(&ctx, s, pt)
             });
-            for (i, o) in self.slid.iter().enumerate() {
-                blob.points[i] = o.point;
-                blob.velocities[i] = o.velocity;
-                blob.supported[i] = o.supported;
-                if let Some(nrm) = o.normal {
-                    blob.ground[i].plane_normal = nrm;
-                }
-                self.moved.push(o.moved);
-                rays += o.rays as usize;
-                if let Some(hit) = o.impulse {
-                    hits.push(hit);
-                }
-            }
+            rays = write_back(blob, &self.slid, &mut self.moved, &mut hits);
         } else {
             // One point after the other, in place (each point reads only its own inputs).
             for i in 0..n {
@@ -895,6 +883,67 @@ impl FixedStep {
     }
 }
 
+/// Writes the slide's results back into the blob, each point's into its own slots (on the
+/// threads with `parallel`: a serial copy of 100 000 points costs as much as a stage's gain);
+/// `moved` gets each point's flag and `hits` the impulses in point order. Returns the rays cast.
+fn write_back(
+    blob: &mut Blob,
+    slid: &[Slid],
+    moved: &mut Vec<bool>,
+    hits: &mut Vec<(u64, Vector, Vector)>,
+) -> usize {
+    let one = |o: &Slid, p: &mut Vector, v: &mut Vector, s: &mut bool, g: &mut Ground| {
+        *p = o.point;
+        *v = o.velocity;
+        *s = o.supported;
+        if let Some(nrm) = o.normal {
+            g.plane_normal = nrm;
+        }
+        o.rays as usize
+    };
+    moved.clear();
+    moved.resize(slid.len(), false);
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        let piece = (slid.len() / (8 * rayon::current_num_threads())).max(1);
+        let rays = (
+            slid.par_iter(),
+            blob.points.par_iter_mut(),
+            blob.velocities.par_iter_mut(),
+            blob.supported.par_iter_mut(),
+            blob.ground.par_iter_mut(),
+            moved.par_iter_mut(),
+        )
+            .into_par_iter()
+            .with_min_len(piece)
+            .map(|(o, p, v, s, g, m)| {
+                *m = o.moved;
+                one(o, p, v, s, g)
+            })
+            .sum();
+        // Collected in point order (rayon keeps an indexed iterator's order).
+        hits.par_extend(slid.par_iter().filter_map(|o| o.impulse));
+        rays
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        let mut rays = 0;
+        for (i, o) in slid.iter().enumerate() {
+            moved[i] = o.moved;
+            rays += one(
+                o,
+                &mut blob.points[i],
+                &mut blob.velocities[i],
+                &mut blob.supported[i],
+                &mut blob.ground[i],
+            );
+            hits.extend(o.impulse);
+        }
+        rays
+    }
+}
+
 fn add_stats(total: &mut StepStats, s: &StepStats) {
     total.substeps = total.substeps.max(s.substeps);
     total.dropped_time = total.dropped_time.max(s.dropped_time);
@@ -1086,6 +1135,18 @@ pub(crate) fn rebuild_surface(blob: &mut Blob) {
     rebuild::<Serial>(blob, &mut RebuildScratch::default());
 }
 
+/// `q - o` in f64: the volume sums' coordinates, from the points' mean `o`, m.
+#[inline]
+fn relative(q: Vector, o: V64) -> V64 {
+    [q.x as f64 - o[0], q.y as f64 - o[1], q.z as f64 - o[2]]
+}
+
+/// `k` in f64.
+#[inline]
+fn wide(k: Vector) -> V64 {
+    [k.x as f64, k.y as f64, k.z as f64]
+}
+
 fn rebuild<E: Exec<()>>(blob: &mut Blob, scratch: &mut RebuildScratch) {
     let n = blob.points.len();
     let (mut y_min, mut y_max) = (Real::INFINITY, -Real::INFINITY);
@@ -1110,8 +1171,6 @@ fn rebuild<E: Exec<()>>(blob: &mut Blob, scratch: &mut RebuildScratch) {
     for (l, (lambda, _)) in blob.lambda.iter_mut().zip(&scratch.per_point) {
         *l = *lambda;
     }
-    scratch.u.clear();
-    scratch.w.clear();
     if let Some(drivers) = blob.rest.drivers() {
         // A finer SV: P_f and N_f interpolated from the control points, lambda from P_f's
         // height (the law is not linear), K_f = lambda CV_f N_f with SV's own rest thickness.
@@ -1121,19 +1180,15 @@ fn rebuild<E: Exec<()>>(blob: &mut Blob, scratch: &mut RebuildScratch) {
             let lambda = law.lambda(q.y, y_min, y_max);
             (q, k * (lambda * cvf[f]))
         });
-        for (q, k) in &scratch.fine {
-            scratch
-                .u
-                .push([q.x as f64 - o[0], q.y as f64 - o[1], q.z as f64 - o[2]]);
-            scratch.w.push([k.x as f64, k.y as f64, k.z as f64]);
-        }
+        let fine = &scratch.fine;
+        E::map(&(), fine.len(), &mut scratch.u, |_, f| {
+            relative(fine[f].0, o)
+        });
+        E::map(&(), fine.len(), &mut scratch.w, |_, f| wide(fine[f].1));
     } else {
-        for (q, (_, k)) in blob.points.iter().zip(&scratch.per_point) {
-            scratch
-                .u
-                .push([q.x as f64 - o[0], q.y as f64 - o[1], q.z as f64 - o[2]]);
-            scratch.w.push([k.x as f64, k.y as f64, k.z as f64]);
-        }
+        let per_point = &scratch.per_point;
+        E::map(&(), n, &mut scratch.u, |_, i| relative(points[i], o));
+        E::map(&(), n, &mut scratch.w, |_, i| wide(per_point[i].1));
     }
     // The volume sums run over SV's mesh (the finer one, against its interpolated base).
     let tris = blob.rest.surface_triangles();
