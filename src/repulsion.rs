@@ -309,23 +309,32 @@ fn accumulate_in_ranges(
         scratch.build(points, reach);
     }
     let grid = &*scratch;
-    // The neighbours m of point k with `from <= m < to`, within reach, ascending.
-    let gather = |near: &mut Vec<u32>, k: usize, from: u32, to: u32| {
-        near.clear();
+    // Point k's neighbours within reach below `lo` into `below`, and above k appended to
+    // `above`, each ascending: one scan of the candidates serves both.
+    let gather = |below: &mut Vec<u32>, above: &mut Vec<u32>, k: usize, lo: u32| {
+        below.clear();
+        let first = above.len();
         let p = points[k];
+        let near = |m: u32| (p - points[m as usize]).length_squared() < reach2;
         match search {
-            NeighbourSearch::AllPairs => near
-                .extend((from..to).filter(|&m| (p - points[m as usize]).length_squared() < reach2)),
+            NeighbourSearch::AllPairs => {
+                below.extend((0..lo).filter(|&m| near(m)));
+                above.extend((k as u32 + 1..n as u32).filter(|&m| near(m)));
+            }
             NeighbourSearch::Grid => {
                 for (a, b) in grid.rows(k) {
                     for &m in &grid.members[a..b] {
-                        if m >= from && m < to && (p - points[m as usize]).length_squared() < reach2
-                        {
-                            near.push(m);
+                        if m < lo {
+                            if near(m) {
+                                below.push(m);
+                            }
+                        } else if m as usize > k && near(m) {
+                            above.push(m);
                         }
                     }
                 }
-                insertion_sort(near);
+                insertion_sort(below);
+                insertion_sort(&mut above[first..]);
             }
         }
     };
@@ -335,23 +344,26 @@ fn accumulate_in_ranges(
         .enumerate()
         .map(|(r, own)| {
             let (lo, hi) = (r * len, r * len + own.len());
-            let mut near = Vec::new();
-            if lo > 0 {
-                for k in lo..hi {
-                    gather(&mut near, k, 0, lo as u32);
-                    for &m in &near {
-                        let m = m as usize;
-                        let d = points[m] - points[k];
-                        if let Some(v) = pair_force(kernel, eps, m, k, d, d.length_squared()) {
-                            own[k - lo] -= v;
-                        }
+            // Pass 1: the pairs with points below the range, and each point's pairs above it
+            // kept (as `above[ends[k - lo - 1]..ends[k - lo]]`) for pass 2.
+            let (mut below, mut above) = (Vec::new(), Vec::new());
+            let mut ends = Vec::with_capacity(hi - lo);
+            for k in lo..hi {
+                gather(&mut below, &mut above, k, lo as u32);
+                for &m in &below {
+                    let m = m as usize;
+                    let d = points[m] - points[k];
+                    if let Some(v) = pair_force(kernel, eps, m, k, d, d.length_squared()) {
+                        own[k - lo] -= v;
                     }
                 }
+                ends.push(above.len());
             }
+            // Pass 2: the serial loop over the range's own points.
             let mut count = 0;
-            for i in lo..hi {
-                gather(&mut near, i, i as u32 + 1, n as u32);
-                for &j in &near {
+            let mut first = 0;
+            for (i, &end) in (lo..hi).zip(&ends) {
+                for &j in &above[first..end] {
                     let j = j as usize;
                     let d = points[i] - points[j];
                     if let Some(f) = pair_force(kernel, eps, i, j, d, d.length_squared()) {
@@ -362,6 +374,7 @@ fn accumulate_in_ranges(
                         count += 1;
                     }
                 }
+                first = end;
             }
             count
         })
