@@ -536,7 +536,8 @@ impl FrfPipeline {
             };
             sampler.sample(s, q, normal)
         });
-        blob.ground.copy_from_slice(&self.grounds);
+        // The new rings take the old ones' place (the old become scratch): no copy.
+        std::mem::swap(&mut blob.ground, &mut self.grounds);
         self.stats.rays += blob.points.len() * (1 + blob.sampler.rays_per_point());
         blob.ground_revision = Some(surface.revision());
         self.stats.sampling_us += us(t);
@@ -705,7 +706,8 @@ impl FrfPipeline {
                         ground[i]
                     }
                 });
-                blob.ground.copy_from_slice(&self.grounds);
+                // The new rings take the old ones' place (the old become scratch): no copy.
+                std::mem::swap(&mut blob.ground, &mut self.grounds);
                 for (nrm, g) in blob.normals.iter_mut().zip(&blob.ground) {
                     *nrm = g.plane_normal;
                 }
