@@ -369,9 +369,9 @@ fn scaling_part(quick: bool, verdicts: &mut Vec<Verdict>) {
                     measured: ms,
                     limit: 16.0,
                     unit: "ms",
-                    why: "on two cores at best half the serial ~31 ms; the grid build, the \
-                          write-backs and the checks stay serial, and the parallel repulsion \
-                          evaluates each pair from both ends to keep the serial sums' order",
+                    why: "on two cores at best half the serial ~27 ms; the grid build and the \
+                          checks stay serial, and waking the second thread at each of the \
+                          step's ~10 parallel stages costs",
                 });
             }
             prev = Some((points, cost));
