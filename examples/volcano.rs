@@ -21,32 +21,17 @@
 //! deterministic.
 
 use frf::io::scene::Scene;
-use frf::rapier::{BlobSet, FluidBlobBuilder};
+use frf::rapier::BlobSet;
 use frf::render::app::{self, RapierSim};
 use frf::render::{block_on, RenderArgs, SceneSetup};
-use rapier3d::prelude::{ColliderBuilder, IntegrationParameters, PhysicsWorld};
 use std::path::PathBuf;
 
 /// The demo's physics: a rapier world whose ground is the volcano (a fixed collider of the
 /// scene's surface), and the lava mass thrown from `launch_position` at `launch_velocity`;
 /// the relaunch key throws it again.
 fn physics(scene: &Scene) -> RapierSim {
-    let mut world = PhysicsWorld {
-        gravity: scene.gravity_vector(),
-        integration_parameters: IntegrationParameters {
-            dt: scene.dt,
-            ..IntegrationParameters::default()
-        },
-        ..PhysicsWorld::default()
-    };
-    let ground = ColliderBuilder::new(scene.surface.shape().clone())
-        .position(*scene.surface.pose())
-        .friction(0.8);
-    world.insert_collider(ground, None);
-    let throw = FluidBlobBuilder::new(scene.rest.clone())
-        .params(scene.params.clone())
-        .translation(scene.position)
-        .linvel(scene.velocity);
+    let (mut world, _ground) = scene.rapier_world();
+    let throw = scene.thrown_blob();
     let mut blobs = BlobSet::new();
     let mut lava = blobs.insert(throw.clone(), &mut world);
     RapierSim::new(world, blobs).on_relaunch(move |world, blobs| {

@@ -199,33 +199,9 @@ impl RestShape {
             .map_err(|e| SetupError::SurfaceMesh(Box::new(e)))?;
         let limit = rest.spacing;
         let drivers = locate(&fine.base, &rest.base, &rest.triangles);
-        if let Some((vertex, d)) = drivers
-            .iter()
-            .enumerate()
-            .find(|(_, d)| d.outside > limit)
-            .map(|(i, d)| (i, d.outside))
-        {
-            return Err(SetupError::FootprintMismatch {
-                mesh: "surface",
-                vertex,
-                distance: d,
-                limit,
-            });
-        }
+        footprint_within(&drivers, limit, "surface")?;
         let back = locate(&rest.base, &fine.base, &fine.triangles);
-        if let Some((vertex, d)) = back
-            .iter()
-            .enumerate()
-            .find(|(_, d)| d.outside > limit)
-            .map(|(i, d)| (i, d.outside))
-        {
-            return Err(SetupError::FootprintMismatch {
-                mesh: "control",
-                vertex,
-                distance: d,
-                limit,
-            });
-        }
+        footprint_within(&back, limit, "control")?;
         rest.volume = fine.volume;
         rest.surface = Some(SurfaceMesh {
             vertices: fine.vertices,
@@ -542,6 +518,24 @@ fn segment_distance(q: Vector, a: Vector, b: Vector) -> Real {
 /// containing it (the most interior, for a point on an edge; the lowest index on a tie), or,
 /// outside them all, the nearest (its distance in [`SurfaceDriver::outside`]). Triangles are
 /// bucketed on a grid of their bounds, so this is about linear in the points.
+/// The first vertex of `mesh` (located in the other mesh's triangles) farther outside the other
+/// footprint than `limit` (m), as an error naming it.
+fn footprint_within(
+    located: &[SurfaceDriver],
+    limit: Real,
+    mesh: &'static str,
+) -> Result<(), SetupError> {
+    match located.iter().position(|d| d.outside > limit) {
+        Some(vertex) => Err(SetupError::FootprintMismatch {
+            mesh,
+            vertex,
+            distance: located[vertex].outside,
+            limit,
+        }),
+        None => Ok(()),
+    }
+}
+
 fn locate(points: &[Vector], base: &[Vector], tris: &[[u32; 3]]) -> Vec<SurfaceDriver> {
     let (mut lo, mut hi) = (
         Vector::splat(Real::INFINITY),

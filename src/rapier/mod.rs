@@ -23,8 +23,10 @@ mod blob_set;
 mod coupling;
 mod pipeline;
 mod query_surface;
+mod scene_world;
 
 pub use blob_set::{BlobHandle, BlobSet, FluidBlob, FluidBlobBuilder, Handoff, Phase};
 pub use coupling::PropForces;
 pub use pipeline::{FluidPipeline, GroundFilter};
 pub use query_surface::QuerySurface;
+pub use scene_world::SCENE_GROUND_FRICTION;

@@ -5,9 +5,8 @@
 
 use frf::generate::VolcanoShape;
 use frf::io::scene::Scene;
-use frf::rapier::{BlobSet, FluidBlobBuilder, FluidPipeline, Phase};
+use frf::rapier::{BlobSet, FluidPipeline, Phase};
 use frf::{Blob, FrfPipeline, Vector};
-use rapier3d::prelude::{ColliderBuilder, IntegrationParameters, PhysicsWorld};
 
 /// How long the demo is watched, s: the mass must be at rest by then.
 const WATCH: f64 = 60.0;
@@ -84,26 +83,10 @@ impl Run {
 /// The demo as `examples/volcano.rs` runs it: thrown as a rapier body.
 fn thrown() -> Run {
     let scene = demo();
-    let mut world = PhysicsWorld {
-        gravity: scene.gravity_vector(),
-        integration_parameters: IntegrationParameters {
-            dt: scene.dt,
-            ..IntegrationParameters::default()
-        },
-        ..PhysicsWorld::default()
-    };
-    world.insert_collider(
-        ColliderBuilder::new(scene.surface.shape().clone()).position(*scene.surface.pose()),
-        None,
-    );
+    // The demo's own world (examples/volcano.rs builds the same), friction and all.
+    let (mut world, _ground) = scene.rapier_world();
     let mut blobs = BlobSet::new();
-    let lava = blobs.insert(
-        FluidBlobBuilder::new(scene.rest.clone())
-            .params(scene.params.clone())
-            .translation(scene.position)
-            .linvel(scene.velocity),
-        &mut world,
-    );
+    let lava = blobs.insert(scene.thrown_blob(), &mut world);
     let mut pipeline = FluidPipeline::new();
     let (mut landed, mut before) = (None, None);
     while pipeline.time() < WATCH {

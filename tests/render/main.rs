@@ -287,32 +287,14 @@ fn debug_normals_show_when_on() {
 #[cfg(feature = "rapier")]
 #[test]
 fn a_flying_blob_is_drawn() {
-    use frf::rapier::{BlobSet, FluidBlobBuilder, FluidPipeline, Phase};
+    use frf::rapier::{BlobSet, FluidPipeline, Phase};
     use frf::render::app::fluid_frames;
-    use rapier3d::prelude::{ColliderBuilder, IntegrationParameters, PhysicsWorld};
     let _gpu = lock();
     let config = data("config.txt");
     let scene = Scene::from_config(&config).expect("Data/config.txt loads");
-    let mut world = PhysicsWorld {
-        gravity: scene.gravity_vector(),
-        integration_parameters: IntegrationParameters {
-            dt: scene.dt,
-            ..IntegrationParameters::default()
-        },
-        ..PhysicsWorld::default()
-    };
-    world.insert_collider(
-        ColliderBuilder::new(scene.surface.shape().clone()).position(*scene.surface.pose()),
-        None,
-    );
+    let (mut world, _ground) = scene.rapier_world();
     let mut blobs = BlobSet::new();
-    let lava = blobs.insert(
-        FluidBlobBuilder::new(scene.rest.clone())
-            .params(scene.params.clone())
-            .translation(scene.position)
-            .linvel(scene.velocity),
-        &mut world,
-    );
+    let lava = blobs.insert(scene.thrown_blob(), &mut world);
     let mut fluid = FluidPipeline::new();
     for _ in 0..30 {
         fluid.step(&mut world, &mut blobs);
