@@ -1273,18 +1273,23 @@ fn rebuild<E: Exec<()>>(blob: &mut Blob, scratch: &mut RebuildScratch) {
 mod tests {
     use super::*;
 
-    /// The one-pass polynomials give the volume and centroid that the direct sum over SV, SC
-    /// and the skirt gives, on a blob deformed by sliding down a bumpy slope.
-    #[test]
-    fn one_pass_moments_match_the_direct_sums() {
-        use crate::{BlobBuilder, ParrySurface, RestShape};
-        use std::sync::Arc;
-        let ground = ParrySurface::heightfield(
+    /// A slope falling along +x with ripples across it: every point's ground differs.
+    fn bumpy_slope() -> crate::ParrySurface {
+        crate::ParrySurface::heightfield(
             crate::terrain::heightfield_from_fn(40.0, 40.0, 81, 81, |x, z| {
                 -0.5 * x + 0.3 * (0.7 * z).sin()
             })
             .unwrap(),
-        );
+        )
+    }
+
+    /// The one-pass polynomials give the volume and centroid that the direct sum over SV, SC
+    /// and the skirt gives, on a blob deformed by sliding down a bumpy slope.
+    #[test]
+    fn one_pass_moments_match_the_direct_sums() {
+        use crate::{BlobBuilder, RestShape};
+        use std::sync::Arc;
+        let ground = bumpy_slope();
         let rest = Arc::new(RestShape::cap(1.0, 0.5, 7, 201).unwrap());
         let mut blob = BlobBuilder::new(rest)
             .position(Vector::new(0.0, 30.0, 0.0))
@@ -1328,14 +1333,9 @@ mod tests {
     /// rebuild that breaks lays the fine SV flat onto its base (finite, volume 0).
     #[test]
     fn a_driven_fine_sv_sums_its_own_mesh() {
-        use crate::{BlobBuilder, ParrySurface, RestShape};
+        use crate::{BlobBuilder, RestShape};
         use std::sync::Arc;
-        let ground = ParrySurface::heightfield(
-            crate::terrain::heightfield_from_fn(40.0, 40.0, 81, 81, |x, z| {
-                -0.5 * x + 0.3 * (0.7 * z).sin()
-            })
-            .unwrap(),
-        );
+        let ground = bumpy_slope();
         let rest = Arc::new(RestShape::coarse_cap(1.0, 0.5, 14, 801, 5, 100).unwrap());
         let mut blob = BlobBuilder::new(rest.clone())
             .position(Vector::new(0.0, 30.0, 0.0))
