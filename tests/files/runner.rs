@@ -1,6 +1,8 @@
 //! The headless runner, run as a user runs it.
 
-use std::process::Command;
+use std::io::{BufRead, BufReader};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
 
 fn frf_run(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_frf-run"))
@@ -133,7 +135,11 @@ fn set_seed_and_verbose() {
 fn bad_input_fails_cleanly() {
     let out = frf_run(&["--duration"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--duration needs a value"));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("missing argument") && err.contains("--duration"),
+        "{err}"
+    );
 
     let out = frf_run(&["--set", "adhesion=7", "scenes/flat.scene"]);
     assert_eq!(out.status.code(), Some(1));
@@ -144,4 +150,212 @@ fn bad_input_fails_cleanly() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("missing.scene"));
     assert!(out.stdout.is_empty());
+}
+
+/// A run's standard output, the run required to succeed.
+fn stdout_of(args: &[&str]) -> String {
+    let out = frf_run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Determinism: without wall times two runs of the same arguments print the same bytes, and
+/// the wall time is gone from every line.
+#[test]
+fn no_wall_times_runs_are_identical() {
+    let args = [
+        "scenes/incline30.scene",
+        "--duration",
+        "1",
+        "--interval",
+        "0.1",
+        "--no-wall-times",
+    ];
+    let a = stdout_of(&args);
+    let b = stdout_of(&args);
+    assert_eq!(a.lines().count(), 11, "t = 0, 0.1, ..., 1: {a}");
+    assert!(!a.contains("step_us"), "{a}");
+    assert!(a.lines().all(|l| l.contains("\"steps\":")), "{a}");
+    assert_eq!(a, b, "two runs differ");
+    // The blob moved: equal lines are not a frozen output.
+    let lines: Vec<&str> = a.lines().collect();
+    assert!(field(lines[10], "centroid") > field(lines[0], "centroid") + 0.05);
+}
+
+/// The parallel path gives the serial path's bits: `--threads 1`, `--threads 2` and no
+/// `--threads` print the same bytes.
+#[cfg(feature = "parallel")]
+#[test]
+fn threads_give_the_serial_bytes() {
+    let args = |threads: Option<&'static str>| {
+        let mut v = vec![
+            "scenes/incline30.scene",
+            "--duration",
+            "1",
+            "--interval",
+            "0.25",
+            "--no-wall-times",
+        ];
+        if let Some(n) = threads {
+            v.extend(["--threads", n]);
+        }
+        v
+    };
+    let one = stdout_of(&args(Some("1")));
+    let two = stdout_of(&args(Some("2")));
+    assert_eq!(one.lines().count(), 5, "{one}");
+    assert_eq!(one, two, "--threads 1 and --threads 2 differ");
+    assert_eq!(one, stdout_of(&args(None)), "parallel and serial differ");
+}
+
+/// Without the `parallel` feature `--threads` is refused, saying what it needs.
+#[cfg(not(feature = "parallel"))]
+#[test]
+fn threads_need_the_parallel_feature() {
+    let out = frf_run(&["scenes/flat.scene", "--threads", "2"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--threads") && err.contains("parallel"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
+}
+
+/// Runs frf-run, failing the test if it takes over `secs` (a hang is killed, not waited on).
+fn frf_run_within(args: &[&str], secs: u64) -> std::process::Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_frf-run"))
+        .args(args)
+        .current_dir(crate::root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > Duration::from_secs(secs) {
+            let _ = child.kill();
+            panic!("frf-run {args:?} still running after {secs} s");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+/// Tiny or huge steps and intervals are refused at once, naming the flag, not run for ever.
+#[test]
+fn step_and_interval_bounds() {
+    for (flag, value, says) in [
+        ("--dt", "1e-9", "outside [0.00001, 1]"),
+        ("--dt", "5", "outside [0.00001, 1]"),
+        ("--interval", "1e-12", "below 0.0001"),
+    ] {
+        let out = frf_run_within(&["scenes/flat.scene", flag, value], 30);
+        assert_eq!(out.status.code(), Some(2), "{flag} {value}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(flag) && err.contains(says), "{err}");
+        assert!(out.stdout.is_empty());
+    }
+    // At the bounds it runs: 1e-4 s reports over 0.01 s of 1e-3 s steps, one line a step.
+    let out = frf_run_within(
+        &[
+            "scenes/flat.scene",
+            "--dt",
+            "0.001",
+            "--interval",
+            "0.0001",
+            "--duration",
+            "0.01",
+        ],
+        60,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 11);
+}
+
+/// Unknown flags and stray words are refused with the flag named (and a near miss guessed);
+/// `--help` lists what the runner guarantees.
+#[test]
+fn unknown_flags_and_help() {
+    let out = frf_run(&["--durration", "1"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("unknown option --durration") && err.contains("did you mean --duration?"),
+        "{err}"
+    );
+    let out = frf_run(&["scenes/flat.scene", "scenes/incline30.scene"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("incline30.scene"));
+
+    let out = frf_run(&["--help"]);
+    assert!(out.status.success());
+    let help = String::from_utf8_lossy(&out.stdout);
+    for want in [
+        "--no-wall-times",
+        "--threads",
+        "Exit codes",
+        "usage: frf-run",
+    ] {
+        assert!(help.contains(want), "{want} in {help}");
+    }
+}
+
+/// A reader that stops early (`frf-run ... | head -n 1`) ends the run quietly with exit 0.
+#[test]
+fn closed_pipe_exits_quietly() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_frf-run"))
+        .args([
+            "scenes/flat.scene",
+            "--duration",
+            "10",
+            "--interval",
+            "0.01",
+        ])
+        .current_dir(crate::root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.starts_with("{\"t\":0,"), "{first}");
+    // The reader is dropped here: ~1000 lines of ~300 bytes cannot all fit in the pipe.
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.is_empty(), "{err}");
+}
+
+/// A full disk (Linux's /dev/full) is an error with a message and exit 1, not a panic.
+#[cfg(target_os = "linux")]
+#[test]
+fn full_disk_is_an_error() {
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_frf-run"))
+        .args(["scenes/flat.scene", "--duration", "0.5"])
+        .current_dir(crate::root())
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("standard output") && err.contains("No space left"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
 }
