@@ -503,14 +503,53 @@ fn sleep_part(quick: bool, verdicts: &mut Vec<Verdict>) {
     });
 }
 
+const USAGE: &str = "usage: cargo bench --bench step [-- [--quick] [PART]...]
+
+PART         seed, scaling, sleep or coarse (default: all four); profile: 100 000 points in one
+             blob for a profiler, 40 steps, nothing else
+--quick      a few steps of each case, nothing judged (the CI smoke)
+-h, --help   this text";
+
+/// The parts of the report.
+const PARTS: [&str; 5] = ["seed", "scaling", "sleep", "coarse", "profile"];
+
+/// `--quick` and the parts asked for, `None` for `--help`.
+fn parse_args() -> Result<Option<(bool, Vec<&'static str>)>, String> {
+    use lexopt::prelude::*;
+    let (mut quick, mut parts) = (false, Vec::new());
+    let mut p = lexopt::Parser::from_env();
+    while let Some(arg) = p.next().map_err(|e| e.to_string())? {
+        match arg {
+            Short('h') | Long("help") => return Ok(None),
+            Long("quick") => quick = true,
+            // `cargo bench` passes `--bench` to a bench without the default harness.
+            Long("bench") => {}
+            Value(v) => {
+                let v = v.to_string_lossy();
+                let part = PARTS
+                    .iter()
+                    .find(|p| **p == v)
+                    .ok_or(format!("unknown part {v} (one of {})", PARTS.join(", ")))?;
+                parts.push(*part);
+            }
+            _ => return Err(arg.unexpected().to_string()),
+        }
+    }
+    Ok(Some((quick, parts)))
+}
+
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let quick = args.iter().any(|a| a == "--quick");
-    let parts: Vec<&str> = args
-        .iter()
-        .filter(|a| !a.starts_with('-'))
-        .map(|s| s.as_str())
-        .collect();
+    let (quick, parts) = match parse_args() {
+        Ok(Some(a)) => a,
+        Ok(None) => {
+            println!("{USAGE}");
+            return;
+        }
+        Err(e) => {
+            eprintln!("step: {e}\n\n{USAGE}");
+            std::process::exit(2);
+        }
+    };
     let run = |p: &str| parts.is_empty() || parts.contains(&p);
     println!(
         "# frf step benchmarks ({}, {} build)",

@@ -3,6 +3,7 @@
 //!
 //! ```text
 //! cargo run --example gen_assets [-- OUT_DIR]
+//! cargo run --example gen_assets -- --help
 //! ```
 //!
 //! `OUT_DIR` defaults to the crate's `Data/` directory. Everything is
@@ -16,11 +17,42 @@ use std::path::{Path, PathBuf};
 
 use frf::generate::{cap_mesh, sky_dome_mesh, write_obj, GeneratedMesh, VolcanoShape};
 
+const USAGE: &str = "usage: gen_assets [OUT_DIR]
+
+Regenerates the demo meshes (OBJ + MTL) and textures (PNG), byte for byte the same every run.
+
+OUT_DIR      where they go (default: the crate's Data/)
+-h, --help   this text";
+
+/// The output folder, `None` for `--help`.
+fn parse_args() -> Result<Option<PathBuf>, lexopt::Error> {
+    use lexopt::prelude::*;
+    let mut out = None;
+    let mut p = lexopt::Parser::from_env();
+    while let Some(arg) = p.next()? {
+        match arg {
+            Short('h') | Long("help") => return Ok(None),
+            Value(v) if out.is_none() => out = Some(PathBuf::from(v)),
+            _ => return Err(arg.unexpected()),
+        }
+    }
+    Ok(Some(out.unwrap_or_else(|| {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("Data")
+    })))
+}
+
 fn main() -> Result<(), Box<dyn Error>> {
-    let out_dir = std::env::args_os()
-        .nth(1)
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("Data"));
+    let out_dir = match parse_args() {
+        Ok(Some(dir)) => dir,
+        Ok(None) => {
+            println!("{USAGE}");
+            return Ok(());
+        }
+        Err(e) => {
+            eprintln!("gen_assets: {e}\n\n{USAGE}");
+            std::process::exit(2);
+        }
+    };
     fs::create_dir_all(&out_dir)?;
     let mut written = Vec::new();
 

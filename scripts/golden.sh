@@ -12,13 +12,14 @@ out=${1:?usage: scripts/golden.sh OUT_DIR}
 mkdir -p "$out"
 cargo build --quiet --bin frf-run --example drop_blobs --example props
 bin=${CARGO_TARGET_DIR:-target}/debug
-# Wall-time fields are the only outputs that may differ between identical runs.
-strip() { sed -E 's/"step_us":[^,}]*,?//; s/ +frf [0-9.]+ us//'; }
+# Wall times are the only outputs that may differ between identical runs: frf-run leaves them
+# out itself (--no-wall-times), the examples' are cut out here.
+strip() { sed -E 's/ +frf [0-9.]+ us//'; }
 
 run() { # name, args...
   local name=$1; shift
   mkdir -p "$out/$name"
-  "$bin/frf-run" "$@" --obj-dir "$out/$name" 2>"$out/$name.err" | strip >"$out/$name.jsonl"
+  "$bin/frf-run" "$@" --no-wall-times --obj-dir "$out/$name" 2>"$out/$name.err" >"$out/$name.jsonl"
 }
 run config Data/config.txt --duration 12 --interval 0.25 --obj-at 0,1,3,6,12
 run config_seed Data/config.txt --seed --duration 6 --interval 0.25 --obj-at 2,6
