@@ -21,7 +21,7 @@
 //! 201 and 3000 points.
 //!
 //! Then the side by side with salva3d 0.11 (dimforge's SPH on the same rapier 0.36), see
-//! [`salva`] (`--no-salva` skips it, `--salva-only` runs only it).
+//! the `salva` module (`--no-salva` skips it, `--salva-only` runs only it).
 //!
 //! A tool crate beside the library, so that the library's own build and tests never compile
 //! salva3d or plotters.
