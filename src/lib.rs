@@ -38,15 +38,13 @@
 pub struct ReadmeDoctests;
 
 pub mod blob;
-pub mod calibrated;
 pub mod error;
 pub mod generate;
-mod ground;
+pub mod ground;
 pub mod io;
-pub mod kernel;
-pub mod laws;
 pub mod materials;
 pub mod math;
+pub mod model;
 pub mod params;
 pub mod pipeline;
 #[cfg(feature = "rapier")]
@@ -54,11 +52,12 @@ pub mod rapier;
 /// Rendering with kiss3d (the `render` feature): the views, debug views, keys and headless frames.
 #[cfg(feature = "render")]
 pub mod render;
-mod repulsion;
-pub mod rest_shape;
-pub mod surface;
-pub mod terrain;
-mod volume;
+
+// The modules' paths from before the layers had folders.
+pub use blob::rest_shape;
+pub use ground::{surface, terrain};
+pub use model::calibrated;
+pub use model::paper::{kernel, laws};
 
 pub use blob::{Blob, BlobBuilder, BlobStatus};
 pub use error::{BlobError, ConfigError, MeshFileError, ParamError, SetupError, TerrainError};

@@ -4,9 +4,9 @@
 //! continuous downhill direction and the normal; the paper's lowest-sample direction and
 //! two-sample cross product are kept beside it for the seed-faithful rules.
 
+use crate::ground::surface::{SlidingSurface, SurfaceHit};
 use crate::math::{Real, Vector, UP};
 use crate::params::{FluidParams, SlopeSampling};
-use crate::surface::{SlidingSurface, SurfaceHit};
 
 /// What was sampled of the ground under one control point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -188,8 +188,8 @@ impl Sampler {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ground::surface::ParrySurface;
     use crate::math::Pose;
-    use crate::surface::ParrySurface;
     use parry3d::shape::{Cuboid, HalfSpace, SharedShape};
 
     /// A bumpy grid of `n` x `n` cells over 16 m, as a heightfield and as a triangle mesh of

@@ -14,12 +14,12 @@
 //! the same bits. [`FixedStep`] is the fixed-step accumulator for scenes stepped rapier-style.
 
 use crate::blob::{Blob, BlobStatus};
+use crate::ground::surface::SlidingSurface;
 use crate::ground::{Ground, Sampler};
-use crate::laws::AdhesionLaw;
 use crate::math::{is_finite, Real, Vector, UP};
+use crate::model::paper::laws::AdhesionLaw;
+use crate::model::paper::repulsion::{self, RepulsionScratch};
 use crate::params::{FluidParams, NormalRule, SlopeRule};
-use crate::repulsion::{self, RepulsionScratch};
-use crate::surface::SlidingSurface;
 use std::time::Instant;
 
 /// How far outside an obstacle a point that met it is put back, m.
@@ -359,7 +359,7 @@ impl FrfPipeline {
             // other blobs' points add their fluid to the free surface, and meet this blob's in
             // the same inelastic contact.
             let (stats, impulses) = (&mut self.stats, &mut self.impulses);
-            crate::calibrated::step(
+            crate::model::calibrated::step(
                 blob,
                 surface,
                 gravity,
@@ -1218,7 +1218,7 @@ fn rebuild<E: Exec<()>>(blob: &mut Blob, scratch: &mut RebuildScratch) {
     let m = m.scaled();
     let p = &blob.params;
     let scale = if p.volume_correction {
-        crate::volume::solve_scale(
+        crate::model::volume::solve_scale(
             &m.vol,
             blob.rest.volume() as f64,
             blob.thickness_scale as f64,
@@ -1250,7 +1250,7 @@ fn rebuild<E: Exec<()>>(blob: &mut Blob, scratch: &mut RebuildScratch) {
         }
     }
     let c = scale as f64;
-    let volume = crate::volume::eval(&m.vol, c);
+    let volume = crate::model::volume::eval(&m.vol, c);
     let mut moment = [0.0f64; 3];
     for mk in m.mom.iter().rev() {
         for j in 0..3 {
@@ -1299,7 +1299,7 @@ mod tests {
         for _ in 0..90 {
             pipe.step(&mut blob, &ground, Vector::new(0.0, -9.81, 0.0), 1.0 / 60.0);
         }
-        let (v, c) = crate::volume::volume_and_centroid(
+        let (v, c) = crate::model::volume::volume_and_centroid(
             &blob.points,
             &blob.surface_vertices,
             blob.rest.triangles(),
@@ -1315,7 +1315,7 @@ mod tests {
             "{:?} {c:?}",
             blob.centroid()
         );
-        let poly = crate::volume::thickness_polynomial(
+        let poly = crate::model::volume::thickness_polynomial(
             &blob.points,
             &blob
                 .surface_vertices
@@ -1326,7 +1326,7 @@ mod tests {
             blob.rest.triangles(),
             blob.rest.boundary(),
         );
-        assert!((crate::volume::eval(&poly, 1.0) / v as f64 - 1.0).abs() < 1e-5);
+        assert!((crate::model::volume::eval(&poly, 1.0) / v as f64 - 1.0).abs() < 1e-5);
     }
     /// With a finer SV driven by coarser control points, the one-pass volume and centroid are
     /// the direct sums over the fine SV, its interpolated base and the skirt on its rim; and a
@@ -1345,7 +1345,7 @@ mod tests {
         for _ in 0..90 {
             pipe.step(&mut blob, &ground, Vector::new(0.0, -9.81, 0.0), 1.0 / 60.0);
         }
-        let (v, c) = crate::volume::volume_and_centroid(
+        let (v, c) = crate::model::volume::volume_and_centroid(
             blob.surface_base(),
             &blob.surface_vertices,
             rest.surface_triangles(),

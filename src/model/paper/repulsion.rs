@@ -5,8 +5,8 @@
 //! forces as all pairs, in O(n) instead of O(n^2). The parallel search (the `parallel`
 //! feature) sums each point's pairs in that same order too.
 
-use crate::kernel::RepulsionKernel;
 use crate::math::{Real, Vector};
+use crate::model::paper::kernel::RepulsionKernel;
 use crate::params::NeighbourSearch;
 
 /// Reusable buffers of the neighbour grid.
@@ -440,7 +440,7 @@ pub(crate) fn accumulate_from(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kernel::LinearKernel;
+    use crate::model::paper::kernel::LinearKernel;
 
     fn bits(f: &[Vector]) -> Vec<[u32; 3]> {
         f.iter().map(|v| v.to_array().map(f32::to_bits)).collect()

@@ -192,7 +192,7 @@ pub fn trimesh_from_obj(path: &Path) -> Result<TriMesh, MeshFileError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::surface::{ParrySurface, SlidingSurface};
+    use crate::ground::surface::{ParrySurface, SlidingSurface};
 
     #[test]
     fn incline_falls_towards_its_fall_direction() {

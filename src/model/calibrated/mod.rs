@@ -42,9 +42,9 @@ mod neighbours;
 mod thickness;
 
 use crate::blob::{Blob, BlobStatus};
+use crate::ground::surface::SlidingSurface;
 use crate::math::{is_finite, Real, Vector, UP};
 use crate::pipeline::{ObstacleImpulse, StepStats};
-use crate::surface::SlidingSurface;
 use flow::FilmLaw;
 use neighbours::{Grid, Pair};
 use std::time::Instant;
@@ -634,13 +634,13 @@ fn rebuild_surface(blob: &mut Blob, st: &CalibratedState) {
         offsets[i] = nrm * h;
     }
     let scale = if blob.params.volume_correction {
-        let poly = crate::volume::thickness_polynomial(
+        let poly = crate::model::volume::thickness_polynomial(
             &blob.points,
             &offsets,
             blob.rest.triangles(),
             blob.rest.boundary(),
         );
-        crate::volume::solve_scale(
+        crate::model::volume::solve_scale(
             &poly,
             st.volume() as f64,
             blob.thickness_scale as f64,
@@ -655,7 +655,7 @@ fn rebuild_surface(blob: &mut Blob, st: &CalibratedState) {
         *v = *q + *v * scale;
     }
     blob.surface_vertices = offsets;
-    let (volume, centroid) = crate::volume::volume_and_centroid(
+    let (volume, centroid) = crate::model::volume::volume_and_centroid(
         &blob.points,
         &blob.surface_vertices,
         blob.rest.triangles(),

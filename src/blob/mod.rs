@@ -1,14 +1,18 @@
 //! One blob's data: its rest shape, its control points P with their velocities H, and the
 //! visible surface SV rebuilt from them. How it moves is [`crate::FrfPipeline`]'s business.
 
+pub mod rest_shape;
+
+use crate::blob::rest_shape::RestShape;
 use crate::error::BlobError;
+use crate::ground::surface::SlidingSurface;
 use crate::ground::{Ground, Sampler};
-use crate::kernel::{LinearKernel, RepulsionKernel, SmoothKernel};
-use crate::laws::{AdhesionLaw, CosineRedistribution, PaperAdhesion, RedistributionLaw};
 use crate::math::{Pose, Real, Vector, UP};
+use crate::model::paper::kernel::{LinearKernel, RepulsionKernel, SmoothKernel};
+use crate::model::paper::laws::{
+    AdhesionLaw, CosineRedistribution, PaperAdhesion, RedistributionLaw,
+};
 use crate::params::{FluidParams, KernelShape, ZeroRepulsion};
-use crate::rest_shape::RestShape;
-use crate::surface::SlidingSurface;
 use std::sync::Arc;
 
 /// How far above a blob's given position its placement looks for ground when there is none
@@ -278,7 +282,7 @@ impl BlobBuilder {
             sleep_box: (Vector::ZERO, Vector::ZERO),
         };
         crate::pipeline::rebuild_surface(&mut blob);
-        crate::calibrated::init(&mut blob);
+        crate::model::calibrated::init(&mut blob);
         Ok(blob)
     }
 }
@@ -312,7 +316,7 @@ pub struct Blob {
     pub(crate) time: f64,
     pub(crate) status: BlobStatus,
     /// The calibrated model's state (volume shares, thicknesses); `None` in the paper's model.
-    pub(crate) calibrated: Option<Box<crate::calibrated::CalibratedState>>,
+    pub(crate) calibrated: Option<Box<crate::model::calibrated::CalibratedState>>,
     /// Asleep: steps skip it until something wakes it (see [`Blob::is_asleep`]).
     pub(crate) asleep: bool,
     /// How long every point has been slower than `sleep_speed`, s.

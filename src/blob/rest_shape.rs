@@ -137,8 +137,9 @@ impl RestShape {
         let radius = base.iter().map(|p| p.length()).fold(0.0, Real::max);
 
         let offsets: Vec<Vector> = thickness.iter().map(|&t| t * UP).collect();
-        let poly = crate::volume::thickness_polynomial(&base, &offsets, &triangles, &boundary);
-        let volume = crate::volume::eval(&poly, 1.0) as Real;
+        let poly =
+            crate::model::volume::thickness_polynomial(&base, &offsets, &triangles, &boundary);
+        let volume = crate::model::volume::eval(&poly, 1.0) as Real;
         Ok(Self {
             vertices,
             base,

@@ -1,0 +1,14 @@
+//! The ground layer: what the fluid slides on, and how a control point reads it.
+//!
+//! - [`surface`]: the [`SlidingSurface`](surface::SlidingSurface) trait and
+//!   [`ParrySurface`](surface::ParrySurface) (any parry shape, with the planar shortcut);
+//! - [`terrain`]: builders for heightfields and OBJ terrains;
+//! - `sampler.rs`: steps 1, 2 and 9 of the paper, the ring of rays under a point.
+//!
+//! Nothing here knows about blobs or models.
+
+mod sampler;
+pub mod surface;
+pub mod terrain;
+
+pub(crate) use sampler::{Ground, Sampler};
