@@ -281,7 +281,7 @@ impl BlobBuilder {
             still_time: 0.0,
             sleep_box: (Vector::ZERO, Vector::ZERO),
         };
-        crate::pipeline::rebuild_surface(&mut blob);
+        crate::model::paper::rebuild::rebuild_surface(&mut blob);
         crate::model::calibrated::init(&mut blob);
         Ok(blob)
     }

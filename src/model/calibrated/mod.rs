@@ -39,221 +39,31 @@
 
 mod flow;
 mod neighbours;
+mod state;
 mod thickness;
 
-use crate::blob::{Blob, BlobStatus};
-use crate::ground::surface::SlidingSurface;
-use crate::math::{is_finite, Real, Vector, UP};
-use crate::pipeline::{ObstacleImpulse, StepStats};
-use flow::FilmLaw;
-use neighbours::{Grid, Pair};
-use std::time::Instant;
-use thickness::Estimate;
+pub(crate) use state::init;
+pub use state::CalibratedState;
 
-/// How far outside an obstacle a point that met it is put back, m.
-const OBSTACLE_SKIN: Real = 1e-3;
-/// A rise this much above the climbable slope still counts as ground (surface noise), m.
-const CLIMB_TOLERANCE: Real = 0.01;
+use crate::blob::Blob;
+use crate::ground::surface::SlidingSurface;
+use crate::math::{Real, Vector, UP};
+use crate::model::exec::Exec;
+use crate::model::motion::{self, Motion, Slide, RAYS_PER_MOVE};
+use crate::model::stats::{us, StepReport, StepStats};
+use crate::model::{Frame, Model};
+use flow::FilmLaw;
+use state::fallback_support;
+use std::time::Instant;
+
 /// SV blends from the rest thickness to the kernel's over this long, s.
 const DISPLAY_BLEND: Real = 0.25;
 /// Above this Reynolds number `u h / nu` the flow is outside lubrication theory (logged once).
 const REYNOLDS_LIMIT: Real = 1.0;
 
-/// The calibrated model's state of one blob: the volume shares and the last kernel estimates.
-///
-/// ```
-/// use std::sync::Arc;
-/// use frf::{BlobBuilder, FluidParams, FrfPipeline, Material, ParrySurface, RestShape, Vector};
-/// let ground = ParrySurface::heightfield(frf::terrain::flat(20.0, 20.0, 0.0).unwrap());
-/// let rest = Arc::new(RestShape::cap(1.0, 0.5, 7, 201).unwrap());
-/// let mut blob = BlobBuilder::new(rest)
-///     .params(FluidParams::preset(Material::GoldenSyrup))
-///     .build(&ground)
-///     .unwrap();
-/// let mut pipeline = FrfPipeline::new();
-/// for _ in 0..60 {
-///     pipeline.step(&mut blob, &ground, Vector::new(0.0, -9.81, 0.0), 1.0 / 60.0);
-/// }
-/// let c = blob.calibrated().unwrap();
-/// // The shares keep the volume exactly; the syrup spread and thinned.
-/// assert!((c.volume() / blob.rest().volume() - 1.0).abs() < 1e-4);
-/// assert!(blob.footprint_radius() > 1.2 && c.max_thickness() < 0.45);
-/// ```
-#[derive(Debug, Clone)]
-pub struct CalibratedState {
-    shares: Vec<Real>,
-    estimate: Estimate,
-    normals: Vec<Vector>,
-    drive: Vec<Vector>,
-    g_normal: Vec<Real>,
-    support: Real,
-    /// The estimate is of the points where they are now.
-    fresh: bool,
-    reynolds: Real,
-    warned: bool,
-    grid: Grid,
-    pairs: Vec<Pair>,
-    scratch: Vec<Real>,
-    mean_velocity: Vec<Vector>,
-    backup: Vec<Vector>,
-    /// The film law's velocity at each point, m/s (the target the velocity relaxes to).
-    film: Vec<Vector>,
-    /// The velocities a sub-step moves the points with (XSPH-blended), m/s.
-    next: Vec<Vector>,
-    /// Each point's own velocity after the sub-step (the momentum kept), m/s.
-    relaxed: Vec<Vector>,
-    /// The gradient of the other blobs' thickness at each point (their fluid's free surface
-    /// adds to this blob's), unitless.
-    external: Vec<Vector>,
-    other_grid: Grid,
-    other_pairs: Vec<Pair>,
-}
-
-impl CalibratedState {
-    /// Each control point's fixed share of the volume, m^3.
-    pub fn shares(&self) -> &[Real] {
-        &self.shares
-    }
-
-    /// The blob's volume, the sum of the shares, m^3 (constant).
-    pub fn volume(&self) -> Real {
-        self.shares.iter().map(|v| *v as f64).sum::<f64>() as Real
-    }
-
-    /// The thickness at each control point, normal to the ground, m (the kernel estimate of
-    /// the last step).
-    pub fn thicknesses(&self) -> &[Real] {
-        &self.estimate.thickness
-    }
-
-    /// The largest thickness, m.
-    pub fn max_thickness(&self) -> Real {
-        self.estimate.thickness.iter().copied().fold(0.0, Real::max)
-    }
-
-    /// The kernel's support radius H of the last step, m.
-    pub fn support_radius(&self) -> Real {
-        self.support
-    }
-
-    /// The driving acceleration at each point at the last sub-step, `g sin(theta)` along the
-    /// slope less `g cos(theta)` times the thickness gradient, m/s^2.
-    pub fn drive(&self) -> &[Vector] {
-        &self.drive
-    }
-
-    /// The largest Reynolds number `|u| h / nu` at the last sub-step. Lubrication theory holds
-    /// well below 1; above, the real fluid's inertia matters, which the model has to first
-    /// order only (the momentum relaxing to the film law over `h^2 / (3 nu)`, not advected).
-    pub fn reynolds_number(&self) -> Real {
-        self.reynolds
-    }
-
-    /// Sets the kernel estimates at the points' current positions.
-    fn estimate_at(&mut self, points: &[Vector], fallback_support: Real) {
-        let mut support =
-            thickness::support_radius(&self.shares, &self.estimate.thickness, &mut self.scratch);
-        if !(support > 0.0 && support.is_finite()) {
-            support = fallback_support;
-        }
-        self.support = support;
-        self.grid.pairs(points, support, &mut self.pairs);
-        self.estimate.compute(&self.shares, &self.pairs, support);
-        self.fresh = true;
-    }
-}
-
-impl Blob {
-    /// The calibrated model's state (volume shares, thicknesses, support radius, Reynolds
-    /// number), or `None` for a blob of the paper's model.
-    pub fn calibrated(&self) -> Option<&CalibratedState> {
-        self.calibrated.as_deref()
-    }
-}
-
-/// Sets up the calibrated state of a blob just built (nothing for the paper's model): the
-/// volume shares from the rest mesh, the first thickness estimate, and SV.
-pub(crate) fn init(blob: &mut Blob) {
-    if blob.params.model != crate::params::ModelKind::Calibrated {
-        return;
-    }
-    let rest = blob.rest.clone();
-    let n = rest.len();
-    let cv = rest.thickness();
-    let base = rest.base_points();
-    // Each vertex's share: the volume over its barycentric third of every rest triangle
-    // around it, where the linear thickness averages (22 h_a + 7 h_b + 7 h_c) / 36.
-    let mut shares = vec![0.0f64; n];
-    let mut areas = vec![0.0f64; n];
-    for t in rest.triangles() {
-        let [a, b, c] = t.map(|i| i as usize);
-        let area = 0.5 * (base[b] - base[a]).cross(base[c] - base[a]).y.abs() as f64;
-        let h = [cv[a] as f64, cv[b] as f64, cv[c] as f64];
-        for (k, &v) in [a, b, c].iter().enumerate() {
-            let own = h[k];
-            let others = h[0] + h[1] + h[2] - own;
-            shares[v] += area / 3.0 * (22.0 * own + 7.0 * others) / 36.0;
-            areas[v] += area / 3.0;
-        }
-    }
-    let total: f64 = shares.iter().sum();
-    let scale = if total > 0.0 {
-        rest.volume() as f64 / total
-    } else {
-        1.0
-    };
-    let shares: Vec<Real> = shares.iter().map(|v| (v * scale) as Real).collect();
-    // A first thickness for the first support radius: share over rest area.
-    let first: Vec<Real> = shares
-        .iter()
-        .zip(&areas)
-        .map(|(v, a)| {
-            if *a > 0.0 {
-                (*v as f64 / a) as Real
-            } else {
-                0.0
-            }
-        })
-        .collect();
-    let mut estimate = Estimate::default();
-    estimate.thickness = first;
-    let mut state = CalibratedState {
-        shares,
-        estimate,
-        normals: blob.normals.clone(),
-        drive: vec![Vector::ZERO; n],
-        g_normal: vec![0.0; n],
-        support: 0.0,
-        fresh: false,
-        reynolds: 0.0,
-        warned: false,
-        grid: Grid::default(),
-        pairs: Vec::new(),
-        scratch: Vec::new(),
-        mean_velocity: Vec::new(),
-        backup: Vec::new(),
-        film: Vec::new(),
-        next: Vec::new(),
-        relaxed: Vec::new(),
-        external: vec![Vector::ZERO; n],
-        other_grid: Grid::default(),
-        other_pairs: Vec::new(),
-    };
-    state.estimate_at(&blob.points, fallback_support(blob));
-    // The builder's velocities (along the ground) are kept: the layer's momentum, which the
-    // viscous friction takes away over `h^2 / (3 nu)` (a blob handed off from flight).
-    rebuild_surface(blob, &state);
-    blob.calibrated = Some(Box::new(state));
-}
-
-/// A support radius to use when the shares give none (every thickness zero).
-fn fallback_support(blob: &Blob) -> Real {
-    thickness::SUPPORT_OVER_SPACING * blob.rest.spacing().max(1e-3)
-}
-
-fn us(t: Instant) -> f64 {
-    t.elapsed().as_secs_f64() * 1e6
-}
+/// The calibrated model's laws (its state is in each blob: [`CalibratedState`]).
+#[derive(Debug, Default, Clone)]
+pub(crate) struct Calibrated;
 
 /// One frame of the calibrated model: sub-steps of the layer's momentum equation until `dt` is
 /// covered, then SV. `others` are other blobs' control points near by (m, held fixed over the
@@ -261,31 +71,49 @@ fn us(t: Instant) -> f64 {
 /// this blob's, and the blobs meet in an inelastic contact (see `other_blobs` and `contact`).
 /// Fills `stats` (the kernel estimates count as `repulsion_us`, the moves as `slide_us`) and
 /// the pushes on obstacles.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn step(
-    blob: &mut Blob,
-    surface: &dyn SlidingSurface,
-    gravity: Vector,
-    dt: Real,
-    others: &[Vector],
-    others_velocity: &[Vector],
-    stats: &mut StepStats,
-    impulses: &mut Vec<ObstacleImpulse>,
-) {
-    let start = Instant::now();
-    *stats = StepStats::default();
-    impulses.clear();
-    if blob.status != BlobStatus::Active || !(dt > 0.0 && dt.is_finite()) || !is_finite(gravity) {
-        return;
+impl Model for Calibrated {
+    const SLEEPS: bool = false;
+    const LABEL: &'static str = " (calibrated model)";
+
+    fn advance<S: SlidingSurface + ?Sized, E: Exec<S> + Exec<()>>(
+        &mut self,
+        blob: &mut Blob,
+        surface: &S,
+        frame: &Frame,
+        out: &mut StepReport,
+    ) {
+        let Some(mut st) = blob.calibrated.take() else {
+            return;
+        };
+        advance(blob, &mut st, surface, frame, out);
+        blob.calibrated = Some(st);
     }
-    let Some(mut st) = blob.calibrated.take() else {
-        return;
-    };
-    st.backup.clear();
-    st.backup.extend_from_slice(&blob.points);
-    st.backup.extend_from_slice(&blob.velocities);
+
+    fn recover(&mut self, blob: &mut Blob) {
+        for (v, p) in blob.surface_vertices.iter_mut().zip(&blob.points) {
+            if !crate::math::is_finite(*v) {
+                *v = *p;
+            }
+        }
+        if !blob.volume.is_finite() {
+            blob.volume = 0.0;
+        }
+        if let Some(st) = blob.calibrated.as_mut() {
+            st.fresh = false;
+        }
+    }
+}
+
+fn advance<S: SlidingSurface + ?Sized>(
+    blob: &mut Blob,
+    st: &mut CalibratedState,
+    surface: &S,
+    frame: &Frame,
+    out: &mut StepReport,
+) {
+    let (gravity, dt) = (frame.gravity, frame.dt);
     if blob.ground_revision != Some(surface.revision()) {
-        reproject(blob, &mut st, surface, stats);
+        reproject(blob, st, surface, &mut out.stats);
     }
     let p = blob.params.clone();
     let law = FilmLaw::new(p.viscosity, p.density, p.yield_stress);
@@ -299,7 +127,7 @@ pub(crate) fn step(
     let mut n = 0u32;
     while remaining > 0.0 {
         if n >= p.max_substeps {
-            stats.dropped_time = remaining;
+            out.stats.dropped_time = remaining;
             log::warn!(
                 "frf: calibrated step of {dt} s needs more than {n} sub-steps; {remaining} s dropped"
             );
@@ -309,11 +137,11 @@ pub(crate) fn step(
         if !st.fresh {
             st.estimate_at(&blob.points, fallback);
         }
-        stats.pairs += st.pairs.len();
-        stats.repulsion_us += us(t);
+        out.stats.pairs += st.pairs.len();
+        out.stats.repulsion_us += us(t);
         let t = Instant::now();
-        other_blobs(blob, &mut st, others);
-        flow_velocities(blob, &mut st, &law, gravity);
+        other_blobs(blob, st, frame.others);
+        flow_velocities(blob, st, &law, gravity);
         let waves = flow::wave_step(
             &law,
             st.support,
@@ -327,7 +155,7 @@ pub(crate) fn step(
         // length: take them at the wave bound, then again at the sub-step if it is shorter
         // (a shorter sub-step keeps the velocities nearer the last ones, which passed).
         let first = waves.min(remaining);
-        relaxed_velocities(blob, &mut st, &law, first);
+        relaxed_velocities(blob, st, &law, first);
         let bound = waves.min(flow::motion_step(
             st.support,
             &st.next,
@@ -340,25 +168,25 @@ pub(crate) fn step(
             remaining / (remaining / bound).ceil()
         };
         if h != first {
-            relaxed_velocities(blob, &mut st, &law, h);
+            relaxed_velocities(blob, st, &law, h);
         }
-        contact(blob, &mut st, others_velocity);
+        contact(blob, st, frame.others_velocity);
         for (i, u) in st.relaxed.iter().enumerate() {
             if blob.supported[i] {
                 blob.velocities[i] = *u;
             }
         }
-        move_points(blob, &mut st, surface, gravity, h, stats, impulses);
+        move_points(blob, st, surface, gravity, h, out);
         st.fresh = false;
-        stats.slide_us += us(t);
+        out.stats.slide_us += us(t);
         remaining = if h >= remaining { 0.0 } else { remaining - h };
         blob.time += h as f64;
         n += 1;
     }
-    stats.substeps = n;
+    out.stats.substeps = n;
     let t = Instant::now();
     st.estimate_at(&blob.points, fallback);
-    stats.repulsion_us += us(t);
+    out.stats.repulsion_us += us(t);
     if st.reynolds > REYNOLDS_LIMIT && !st.warned {
         st.warned = true;
         log::info!(
@@ -369,18 +197,15 @@ pub(crate) fn step(
         );
     }
     let t = Instant::now();
-    rebuild_surface(blob, &st);
-    stats.rebuild_us = us(t);
-    contain(blob, &mut st);
-    blob.calibrated = Some(st);
-    stats.total_us = us(start);
+    rebuild_surface(blob, st);
+    out.stats.rebuild_us = us(t);
 }
 
 /// The ground moved or changed: every point on the ground is put back on it.
-fn reproject(
+fn reproject<S: SlidingSurface + ?Sized>(
     blob: &mut Blob,
     st: &mut CalibratedState,
-    surface: &dyn SlidingSurface,
+    surface: &S,
     stats: &mut StepStats,
 ) {
     for i in 0..blob.points.len() {
@@ -514,39 +339,31 @@ fn other_blobs(blob: &Blob, st: &mut CalibratedState, others: &[Vector]) {
     }
 }
 
-/// Moves every point by its velocity over `h` seconds: on the ground, stopping at walls and
-/// obstacles and falling over edges; in the air, ballistically until it lands.
-fn move_points(
+/// Moves every point by its velocity over `h` seconds ([`Motion`]): on the ground, stopping at
+/// walls and obstacles (giving them the push of the fluid column) and falling over edges; in
+/// the air, ballistically until it lands, keeping its momentum along the ground (the friction
+/// takes it).
+fn move_points<S: SlidingSurface + ?Sized>(
     blob: &mut Blob,
     st: &mut CalibratedState,
-    surface: &dyn SlidingSurface,
+    surface: &S,
     gravity: Vector,
     h: Real,
-    stats: &mut StepStats,
-    impulses: &mut Vec<ObstacleImpulse>,
+    out: &mut StepReport,
 ) {
-    let climb = blob.params.max_climb_slope.to_radians().tan().min(1e6);
+    let motion = Motion::new(&blob.sampler, &blob.params);
     let density = blob.params.density;
     let mut rays = 0;
     for i in 0..blob.points.len() {
         let from = blob.points[i];
         if !blob.supported[i] {
-            let vel = blob.velocities[i] + gravity * h;
-            let target = from + vel * h;
-            let top = from.y.max(target.y) + 1e-3;
-            rays += 1;
-            match surface.cast_down(Vector::new(target.x, top, target.z), top - target.y + 1e-3) {
-                Some(hit) => {
-                    // Landing: the momentum along the ground is kept (the friction takes it).
-                    blob.points[i] = hit.point;
-                    blob.velocities[i] = vel - hit.normal * vel.dot(hit.normal);
-                    blob.supported[i] = true;
-                    st.normals[i] = hit.normal;
-                }
-                None => {
-                    blob.points[i] = target;
-                    blob.velocities[i] = vel;
-                }
+            let f = motion.fly(surface, from, blob.velocities[i], gravity, h);
+            rays += RAYS_PER_MOVE as usize;
+            blob.points[i] = f.point;
+            blob.velocities[i] = f.velocity;
+            if let Some(nrm) = f.landed {
+                blob.supported[i] = true;
+                st.normals[i] = nrm;
             }
             continue;
         }
@@ -558,37 +375,31 @@ fn move_points(
             continue;
         }
         let mut target = from + vel * h;
-        if let Some(ob) = surface.obstacle(from, target) {
+        if let Some((ob, outside)) = motion.obstacle(surface, from, target) {
             // Stopped by a prop: the column pushes it with its weight's driving part.
             let into = vel.dot(ob.normal);
             if into < 0.0 {
                 let push = st.drive[i].dot(ob.normal).min(0.0);
                 let mass = density * st.shares[i];
-                record_impulse(impulses, ob.id, ob.point, ob.normal * (push * mass * h));
+                out.record_impulse(ob.id, ob.point, ob.normal * (push * mass * h));
                 vel -= ob.normal * into;
             }
             mom -= ob.normal * mom.dot(ob.normal).min(0.0);
-            target = ob.point + ob.normal * OBSTACLE_SKIN;
+            target = outside;
         }
-        rays += 1;
-        let ground = blob.sampler.project(surface, target);
-        let run = Vector::new(target.x - from.x, 0.0, target.z - from.z).length();
-        let edge = ground.is_some_and(|hit| from.y - hit.point.y > climb * run + CLIMB_TOLERANCE);
-        match ground.filter(|_| !edge) {
-            Some(hit) => {
-                if hit.point.y - from.y > climb * run + CLIMB_TOLERANCE {
-                    // A wall: the point stays, and loses its velocity into the wall.
-                    let d =
-                        Vector::new(target.x - from.x, 0.0, target.z - from.z).normalize_or_zero();
-                    mom -= d * mom.dot(d).max(0.0);
-                    blob.velocities[i] = mom;
-                    continue;
-                }
+        rays += RAYS_PER_MOVE as usize;
+        match motion.slide(surface, from, target) {
+            Slide::Wall { direction } => {
+                // The point stays, and loses its momentum into the wall.
+                blob.velocities[i] = motion::without_into(mom, direction);
+                continue;
+            }
+            Slide::Onto(hit) => {
                 mom -= hit.normal * mom.dot(hit.normal);
                 blob.points[i] = hit.point;
                 st.normals[i] = hit.normal;
             }
-            None => {
+            Slide::Edge => {
                 // Over an edge: it falls with the velocity it left with.
                 blob.points[i] = target;
                 blob.supported[i] = false;
@@ -597,32 +408,12 @@ fn move_points(
         }
         blob.velocities[i] = mom;
     }
-    stats.rays += rays;
-}
-
-fn record_impulse(impulses: &mut Vec<ObstacleImpulse>, id: u64, point: Vector, impulse: Vector) {
-    match impulses.binary_search_by_key(&id, |e| e.obstacle) {
-        Ok(k) => {
-            let e = &mut impulses[k];
-            e.impulse += impulse;
-            e.point_sum += point;
-            e.contacts += 1;
-        }
-        Err(k) => impulses.insert(
-            k,
-            ObstacleImpulse {
-                obstacle: id,
-                impulse,
-                point_sum: point,
-                contacts: 1,
-            },
-        ),
-    }
+    out.stats.rays += rays;
 }
 
 /// SV over the points: `V_i = P_i + c h_i N_i`, blended in from the rest thickness, with `c`
 /// the volume correction's scale.
-fn rebuild_surface(blob: &mut Blob, st: &CalibratedState) {
+pub(super) fn rebuild_surface(blob: &mut Blob, st: &CalibratedState) {
     let cv = blob.rest.thickness();
     let s = (blob.time as Real / DISPLAY_BLEND).clamp(0.0, 1.0);
     let w = s * s * (3.0 - 2.0 * s);
@@ -663,40 +454,4 @@ fn rebuild_surface(blob: &mut Blob, st: &CalibratedState) {
     );
     blob.volume = volume;
     blob.centroid = centroid;
-}
-
-/// Puts a blob whose numbers broke back to its state before the step, and freezes it.
-fn contain(blob: &mut Blob, st: &mut CalibratedState) {
-    let bad = blob
-        .points
-        .iter()
-        .chain(&blob.velocities)
-        .chain(&blob.surface_vertices)
-        .position(|v| !is_finite(*v));
-    let Some(k) = bad.or_else(|| (!blob.volume.is_finite()).then_some(0)) else {
-        return;
-    };
-    let n = blob.points.len();
-    let reason = format!(
-        "non-finite {} at control point {} (calibrated model)",
-        ["position", "velocity", "surface vertex"][(k / n).min(2)],
-        k % n
-    );
-    log::error!("frf: blob frozen at t = {:.4} s: {reason}", blob.time);
-    blob.points.copy_from_slice(&st.backup[..n]);
-    blob.velocities.copy_from_slice(&st.backup[n..]);
-    blob.ground_revision = None;
-    for (v, p) in blob.surface_vertices.iter_mut().zip(&blob.points) {
-        if !is_finite(*v) {
-            *v = *p;
-        }
-    }
-    if !blob.volume.is_finite() {
-        blob.volume = 0.0;
-    }
-    st.fresh = false;
-    blob.status = BlobStatus::Frozen {
-        reason,
-        time: blob.time,
-    };
 }

@@ -1,0 +1,126 @@
+//! The guards around every model's step, written once for both: sleeping and waking, and the
+//! freeze that keeps non-finite numbers from ever leaving a step.
+
+use crate::blob::{Blob, BlobStatus};
+use crate::math::{is_finite, Real, Vector};
+use crate::model::{Frame, Model};
+
+/// A blob's last finite state: points, velocities and normals from before the step.
+#[derive(Debug, Default, Clone)]
+pub(crate) struct Backup {
+    points: Vec<Vector>,
+    velocities: Vec<Vector>,
+    normals: Vec<Vector>,
+}
+
+impl Backup {
+    /// Keeps `blob`'s state, to put back if the step breaks.
+    pub fn save(&mut self, blob: &Blob) {
+        for (to, from) in [
+            (&mut self.points, &blob.points),
+            (&mut self.velocities, &blob.velocities),
+            (&mut self.normals, &blob.normals),
+        ] {
+            to.clear();
+            to.extend_from_slice(from);
+        }
+    }
+
+    fn restore(&self, blob: &mut Blob) {
+        blob.points.copy_from_slice(&self.points);
+        blob.velocities.copy_from_slice(&self.velocities);
+        blob.normals.copy_from_slice(&self.normals);
+    }
+}
+
+/// Whether a sleeping blob sleeps through this frame (its time runs on, nothing else changes);
+/// wakes it if its ground changed or another blob's moving point came within reach.
+pub(crate) fn sleeps_through(blob: &mut Blob, ground_revision: u64, frame: &Frame) -> bool {
+    if !blob.asleep {
+        return false;
+    }
+    if blob.ground_revision == Some(ground_revision)
+        && !disturbed(blob, frame.others, frame.others_velocity)
+    {
+        blob.time += frame.dt as f64;
+        return true;
+    }
+    blob.wake();
+    false
+}
+
+/// Whether another blob's point moves within reach of a sleeping blob (its box, grown by the
+/// kernel's reach, as it fell asleep). Other sleeping blobs do not wake it.
+fn disturbed(blob: &Blob, others: &[Vector], others_velocity: &[Vector]) -> bool {
+    let (lo, hi) = blob.sleep_box;
+    let v2 = blob.params.sleep_speed * blob.params.sleep_speed;
+    others.iter().enumerate().any(|(k, q)| {
+        q.cmpge(lo).all()
+            && q.cmple(hi).all()
+            && others_velocity
+                .get(k)
+                .is_some_and(|v| v.length_squared() > v2)
+    })
+}
+
+/// Sleeping: a blob whose every point stayed slower than `sleep_speed` (all on the ground)
+/// for `sleep_time` falls asleep, with its velocities zeroed.
+pub(crate) fn settle(blob: &mut Blob, dt: Real) {
+    let p = &blob.params;
+    if p.sleep_speed <= 0.0 || blob.status != BlobStatus::Active {
+        return;
+    }
+    let v2 = p.sleep_speed * p.sleep_speed;
+    let still = blob.velocities.iter().all(|v| v.length_squared() <= v2)
+        && blob.supported.iter().all(|s| *s);
+    if !still {
+        blob.still_time = 0.0;
+        return;
+    }
+    blob.still_time += dt as f64;
+    if blob.still_time >= p.sleep_time as f64 {
+        blob.fall_asleep();
+    }
+}
+
+/// The first non-finite output of a step: which, and at which point.
+fn first_non_finite(blob: &Blob) -> Option<(&'static str, usize)> {
+    let groups: [(&str, &[Vector]); 4] = [
+        ("position", &blob.points),
+        ("velocity", &blob.velocities),
+        ("surface vertex", &blob.surface_vertices),
+        ("normal", &blob.normals),
+    ];
+    let bad = groups.iter().find_map(|(name, values)| {
+        values
+            .iter()
+            .position(|v| !is_finite(*v))
+            .map(|k| (*name, k))
+    });
+    let scalars =
+        blob.volume.is_finite() && blob.thickness_scale.is_finite() && is_finite(blob.centroid);
+    bad.or_else(|| (!scalars).then_some(("surface vertex", 0)))
+}
+
+/// Puts a blob whose numbers broke back to its last finite state (`backup`, with SV rebuilt
+/// from it by its model), and freezes it.
+pub(crate) fn contain<M: Model>(model: &mut M, blob: &mut Blob, backup: &Backup) {
+    let Some((what, k)) = first_non_finite(blob) else {
+        return;
+    };
+    let reason = if what == "surface vertex" && blob.rest.drivers().is_some() {
+        format!("non-finite surface vertex {k}")
+    } else {
+        format!("non-finite {what} at control point {k}{}", M::LABEL)
+    };
+    log::error!("frf: blob frozen at t = {:.4} s: {reason}", blob.time);
+    // The points, velocities and normals as they were before the step, and SV, lambda,
+    // volume and centroid rebuilt from them: every output finite and consistent.
+    backup.restore(blob);
+    blob.ground_revision = None;
+    model.recover(blob);
+    blob.status = BlobStatus::Frozen {
+        reason,
+        time: blob.time,
+    };
+}
