@@ -344,7 +344,13 @@ impl Blob {
             *v = Vector::ZERO;
         }
         let (lo, hi) = self.bounds();
-        let reach = Vector::splat(self.kernel.reach().min(1e6));
+        // How far another blob's points act on this one's: the repulsion's reach, or the
+        // calibrated kernel's support radius.
+        let reach = match &self.calibrated {
+            Some(c) => c.support_radius(),
+            None => self.kernel.reach(),
+        };
+        let reach = Vector::splat(reach.min(1e6));
         self.sleep_box = (lo - reach, hi + reach);
         self.asleep = true;
     }

@@ -52,8 +52,6 @@ pub(crate) struct Frame<'a> {
 pub(crate) trait Model {
     /// Appended to the reason a blob of this model froze.
     const LABEL: &'static str;
-    /// Whether its blobs fall asleep at rest.
-    const SLEEPS: bool;
 
     /// Moves an active, awake blob over `frame` on `surface`: its sub-steps, then SV. Fills
     /// `out` (sub-steps, rays, pairs, stage times, obstacle pushes).

@@ -220,14 +220,12 @@ fn guarded<M: Model, S: SlidingSurface + ?Sized, E: Exec<S> + Exec<()>>(
     backup: &mut Backup,
     out: &mut StepReport,
 ) {
-    if M::SLEEPS && guard::sleeps_through(blob, surface.revision(), frame) {
+    if guard::sleeps_through(blob, surface.revision(), frame) {
         out.stats.asleep = true;
         return;
     }
     backup.save(blob);
     model.advance::<S, E>(blob, surface, frame, out);
     guard::contain(model, blob, backup);
-    if M::SLEEPS {
-        guard::settle(blob, frame.dt - out.stats.dropped_time);
-    }
+    guard::settle(blob, frame.dt - out.stats.dropped_time);
 }

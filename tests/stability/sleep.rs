@@ -109,3 +109,60 @@ fn moving_blobs_and_the_seed_model_stay_awake() {
     let mut w = Watch::on(flat(), off, Vector::ZERO);
     assert!(until_asleep(&mut w, 40.0).is_none());
 }
+
+/// The calibrated model sleeps as the paper's does: wet mud (a Bingham fluid, yield stress
+/// 146 Pa) spreads on flat ground, slows as its layer thins towards what the yield stress
+/// holds, and falls asleep once every point stayed below `sleep_speed` (here 5 mm/s: the
+/// yield factor only slows the creep asymptotically, below 2 mm/s after 30 s) for `sleep_time`; asleep, a step computes nothing (no ray, no pair, no sub-step) and
+/// leaves the points exactly where they are. Tilting the ground to 30 degrees wakes it and it
+/// runs downhill (its thickness is then above the yield thickness `tau_y / (rho g sin 30)`,
+/// about 2 cm); a push faster than `sleep_speed` wakes it too, a smaller one does not.
+#[test]
+fn a_calibrated_blob_sleeps_and_wakes() {
+    let mud = FluidParams {
+        sleep_speed: 5e-3,
+        ..FluidParams::preset(Material::WetMud)
+    };
+    let mut w = Watch::on(flat(), mud, Vector::ZERO);
+    assert!(w.blob.calibrated().is_some());
+    let at = until_asleep(&mut w, 60.0).expect("the mud never fell asleep");
+    let radius = w.blob.footprint_radius();
+    eprintln!("sleep: calibrated mud asleep after {at:.2} s at radius {radius:.3} m");
+    // It spread first (the rest cap's radius is 1 m) and slept only once it had stopped.
+    assert!(radius > 1.02, "radius {radius}");
+    assert!(at > w.blob.params().sleep_time as f64, "asleep at {at} s");
+    assert_eq!(w.blob.max_speed(), 0.0);
+    assert_eq!(w.blob.status(), &BlobStatus::Active);
+    let before = w.blob.control_points().to_vec();
+    let volume = w.blob.volume();
+    for _ in 0..60 {
+        let s = w.step(DT);
+        assert!(s.asleep && s.rays == 0 && s.pairs == 0 && s.substeps == 0);
+    }
+    assert_eq!(w.blob.control_points(), &before[..]);
+    assert_eq!(w.blob.volume(), volume);
+
+    // A push below sleep_speed is left out; one above wakes it, and it moves.
+    let mut pushed = w.blob.clone();
+    let slow = 0.5 * pushed.params().sleep_speed;
+    pushed.add_velocity(0, Vector::new(slow, 0.0, 0.0));
+    assert!(pushed.is_asleep(), "a push below sleep_speed woke it");
+    pushed.add_velocity(0, Vector::new(0.2, 0.0, 0.0));
+    assert!(!pushed.is_asleep(), "a push did not wake it");
+    let s = w.pipeline.step(&mut pushed, &w.ground, G, DT).clone();
+    assert!(!s.asleep && s.substeps > 0 && s.rays > 0, "{s:?}");
+
+    // The ground tilts under it (downhill +x): it wakes and runs off.
+    let tilt = Pose::from_parts(
+        Vector::ZERO,
+        frf::math::Rotation::from_rotation_z(-30f32.to_radians()),
+    );
+    w.ground.set_pose(tilt);
+    let start = w.blob.mean_point();
+    let s = w.step(DT);
+    assert!(!s.asleep && !w.blob.is_asleep(), "the tilt did not wake it");
+    w.run(1.0, DT);
+    let moved = w.blob.mean_point().x - start.x;
+    eprintln!("sleep: calibrated mud woken by the tilt, ran {moved:.3} m in 1 s");
+    assert!(moved > 0.05, "moved {moved}");
+}

@@ -72,7 +72,6 @@ pub(crate) struct Calibrated;
 /// Fills `stats` (the kernel estimates count as `repulsion_us`, the moves as `slide_us`) and
 /// the pushes on obstacles.
 impl Model for Calibrated {
-    const SLEEPS: bool = false;
     const LABEL: &'static str = " (calibrated model)";
 
     fn advance<S: SlidingSurface + ?Sized, E: Exec<S> + Exec<()>>(

@@ -47,7 +47,6 @@ pub(crate) struct Paper {
 }
 
 impl Model for Paper {
-    const SLEEPS: bool = true;
     const LABEL: &'static str = "";
 
     fn advance<S: SlidingSurface + ?Sized, E: Exec<S> + Exec<()>>(
