@@ -3,18 +3,26 @@
 //! Lava, mud, glue and resin as the FRF model (Fluid Redistribution Forecasting) describes
 //! them: no 3D particles, but control points P that slide on the ground (the contact surface
 //! SC) and a visible surface SV rebuilt above them every step. See `README.md` for the model's
-//! terms and parameters, and `shared/design/FRF-MODEL.md` for the model itself.
+//! terms and parameters.
 //!
-//! The pieces, ground first:
-//! - [`surface`]: the [`SlidingSurface`] the fluid slides on ([`ParrySurface`]: any parry shape);
-//! - [`terrain`]: builders for heightfields (the paper's parametric heightmap, test shapes) and
-//!   OBJ terrains;
-//! - [`params`]: every parameter with its unit, default and range ([`FluidParams`]);
-//! - [`materials`]: real fluids in SI units ([`Material`]) for the [`calibrated`] model, which
-//!   moves the same control points by lubrication theory;
-//! - [`RestShape`]: the inverse setup from a rest mesh; [`Blob`]: one blob's state;
-//! - [`FrfPipeline`]: one step, as the paper's stages in order;
-//! - [`io`]: the paper's `parameter=value` files and OBJ meshes.
+//! The layers, each a folder, each using only those above it:
+//! - [`ground`]: what the fluid slides on: the [`SlidingSurface`] trait, [`ParrySurface`] (any
+//!   parry shape), the [`terrain`] builders, and the ring of rays under a point;
+//! - [`params`]: every parameter with its unit, default and range ([`FluidParams`]), and
+//!   [`materials`]: real fluids in SI units ([`Material`]);
+//! - [`blob`]: one blob's data ([`Blob`], built by [`BlobBuilder`]) and its [`RestShape`] (the
+//!   inverse setup from a rest mesh);
+//! - [`model`]: the laws that move a blob: the paper's model ([`model::paper`]: its eleven
+//!   steps as named stages) and the [`calibrated`] model (lubrication theory on the same
+//!   points), with what both need written once (the point's motion over the ground, the step
+//!   statistics, the serial or parallel stages, the volume);
+//! - [`pipeline`]: [`FrfPipeline`], the guards both models share (sleeping and waking, the
+//!   freeze on non-finite numbers) around the blob's model, and [`FixedStep`];
+//! - [`io`]: the paper's `parameter=value` files, scenes and OBJ meshes; `rapier` and `render`
+//!   (features of the same names): the rapier coupling and the kiss3d views.
+//!
+//! The modules' paths from before the layers had folders ([`surface`], [`terrain`],
+//! [`rest_shape`], [`kernel`], [`laws`], [`calibrated`]) are kept as re-exports.
 //!
 //! ```
 //! use std::sync::Arc;

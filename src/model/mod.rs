@@ -16,8 +16,8 @@
 //! - `exec.rs`: the per-point stages serially or on rayon's threads, with the same bits;
 //! - `volume.rs`: the volume between SV and SC, and the thickness scale that keeps it.
 //!
-//! A model is a [`Model`]: `advance` moves an awake, active blob over one frame; `recover`
-//! rebuilds SV after the pipeline put back the state from before a step that broke.
+//! A model implements the crate-internal `Model` trait: `advance` moves an awake, active
+//! blob over one frame; `recover` rebuilds SV after the pipeline put back the state from before a step that broke.
 
 pub mod calibrated;
 pub(crate) mod exec;
