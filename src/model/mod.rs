@@ -17,7 +17,8 @@
 //! - `volume.rs`: the volume between SV and SC, and the thickness scale that keeps it.
 //!
 //! A model implements the crate-internal `Model` trait: `advance` moves an awake, active
-//! blob over one frame; `recover` rebuilds SV after the pipeline put back the state from before a step that broke.
+//! blob over one frame; `recover` rebuilds SV after the pipeline put back the state from
+//! before a step that broke.
 
 pub mod calibrated;
 pub(crate) mod exec;
