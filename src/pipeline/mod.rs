@@ -1,0 +1,231 @@
+//! One FRF step over a blob on a surface: the guards both models share, around the model's
+//! own stages.
+//!
+//! [`FrfPipeline::step`] checks the frame (a frozen blob, a `dt` that is not positive and
+//! finite or a non-finite gravity do nothing), lets a sleeping blob sleep through it unless
+//! something woke it (`guard.rs`), keeps the blob's last finite state, and hands the frame to
+//! the blob's model ([`crate::model`]: the paper's stages, or the calibrated model's
+//! sub-steps). After it, `contain` freezes a blob whose numbers broke, put back to its last
+//! finite state, and `settle` puts a blob that has come to rest to sleep.
+//!
+//! The per-point stages run one point after the other, or with the `parallel` feature on
+//! rayon's threads ([`FrfPipeline::step_parallel`], [`FrfPipeline::step_all_parallel`]) with
+//! the same bits. [`FixedStep`] is the fixed-step accumulator for scenes stepped rapier-style.
+
+mod fixed_step;
+mod guard;
+
+pub use crate::model::{ObstacleImpulse, StepStats};
+pub use fixed_step::FixedStep;
+
+use crate::blob::{Blob, BlobStatus};
+use crate::ground::surface::SlidingSurface;
+use crate::math::{is_finite, Real, Vector};
+#[cfg(feature = "parallel")]
+use crate::model::exec::Parallel;
+use crate::model::exec::{Exec, Serial};
+use crate::model::stats::{add_stats, us, StepReport};
+use crate::model::{calibrated::Calibrated, paper::Paper, Frame, Model};
+use crate::params::ModelKind;
+use guard::Backup;
+use std::time::Instant;
+
+/// Runs FRF steps. Holds only reusable buffers and the last step's statistics; all state is in
+/// the [`Blob`].
+///
+/// ```
+/// use std::sync::Arc;
+/// use frf::{BlobBuilder, FrfPipeline, ParrySurface, RestShape, Vector, terrain};
+/// let slope = ParrySurface::heightfield(terrain::incline(40.0, 30.0, 0.0).unwrap());
+/// let rest = Arc::new(RestShape::cap(1.0, 0.5, 7, 201).unwrap());
+/// let mut blob = BlobBuilder::new(rest).build(&slope).unwrap();
+/// let mut pipeline = FrfPipeline::new();
+/// let start = blob.centroid();
+/// for _ in 0..60 {
+///     pipeline.step(&mut blob, &slope, Vector::new(0.0, -9.81, 0.0), 1.0 / 60.0);
+/// }
+/// assert!(blob.centroid().x > start.x + 0.1); // downhill is +x
+/// ```
+#[derive(Debug, Default, Clone)]
+pub struct FrfPipeline {
+    paper: Paper,
+    calibrated: Calibrated,
+    backup: Backup,
+    report: StepReport,
+}
+
+impl FrfPipeline {
+    /// A pipeline with empty buffers.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The last step's statistics.
+    pub fn stats(&self) -> &StepStats {
+        &self.report.stats
+    }
+
+    /// The momentum the flow gave each obstacle during the last step (sorted by obstacle id).
+    pub fn obstacle_impulses(&self) -> &[ObstacleImpulse] {
+        &self.report.impulses
+    }
+
+    /// Advances `blob` by `dt` seconds on `surface` under `gravity` (m/s^2, e.g.
+    /// `(0, -9.81, 0)`). A frozen blob, or `dt <= 0`, does nothing. Non-finite numbers never
+    /// leave a step: a blob whose numbers break is put back and frozen.
+    pub fn step(
+        &mut self,
+        blob: &mut Blob,
+        surface: &dyn SlidingSurface,
+        gravity: Vector,
+        dt: Real,
+    ) -> &StepStats {
+        self.step_among(blob, surface, gravity, dt, &[], &[])
+    }
+
+    /// [`FrfPipeline::step`] with other blobs' control points near by (positions m and
+    /// velocities m/s, held fixed over the step): they repel this blob's points with its own
+    /// kernel, and within the kernel's reach a point's velocity towards one of them is halved
+    /// away (the other blob's step takes the other half): an inelastic contact, so two blobs
+    /// never pass through each other. Stepping every blob against the others' state from before
+    /// any of them moved keeps the result independent of the order the blobs are stepped in.
+    /// A blob of the calibrated model takes the other points as fluid adding to its free
+    /// surface (whose slope pushes it back) and meets them in the same inelastic contact, within
+    /// its kernel's support radius (`docs/CALIBRATED.md`).
+    pub fn step_among(
+        &mut self,
+        blob: &mut Blob,
+        surface: &dyn SlidingSurface,
+        gravity: Vector,
+        dt: Real,
+        others: &[Vector],
+        others_velocity: &[Vector],
+    ) -> &StepStats {
+        self.run::<dyn SlidingSurface, Serial>(blob, surface, gravity, dt, others, others_velocity)
+    }
+
+    /// [`FrfPipeline::step`] with the per-point stages (ground sampling, repulsion, sliding)
+    /// spread over rayon's threads (the `parallel` feature). The result is bitwise the serial
+    /// step's: every point's numbers are computed by the same code from the same inputs, and
+    /// every sum is taken in the serial order. Worth it from a few thousand control points.
+    #[cfg(feature = "parallel")]
+    pub fn step_parallel(
+        &mut self,
+        blob: &mut Blob,
+        surface: &(dyn SlidingSurface + Sync),
+        gravity: Vector,
+        dt: Real,
+    ) -> &StepStats {
+        self.run::<dyn SlidingSurface + Sync, Parallel>(blob, surface, gravity, dt, &[], &[])
+    }
+
+    /// Steps every blob of `blobs` by `dt` on `surface`, one after the other, each on its own
+    /// (no repulsion between them: see [`FrfPipeline::step_among`] for blobs that touch).
+    /// Returns the summed statistics (wall times add up; `substeps` is the most any blob took).
+    pub fn step_all(
+        &mut self,
+        blobs: &mut [Blob],
+        surface: &dyn SlidingSurface,
+        gravity: Vector,
+        dt: Real,
+    ) -> StepStats {
+        let mut total = StepStats::default();
+        for blob in blobs.iter_mut() {
+            add_stats(&mut total, self.step(blob, surface, gravity, dt));
+        }
+        total.asleep = blobs.iter().all(|b| b.is_asleep());
+        total
+    }
+
+    /// [`FrfPipeline::step_all`] on rayon's threads (the `parallel` feature): many blobs are
+    /// stepped side by side, each serially; fewer blobs than threads are stepped one after
+    /// the other with [`FrfPipeline::step_parallel`]. Either way every blob ends with the bits
+    /// [`FrfPipeline::step_all`] gives it.
+    #[cfg(feature = "parallel")]
+    pub fn step_all_parallel(
+        &mut self,
+        blobs: &mut [Blob],
+        surface: &(dyn SlidingSurface + Sync),
+        gravity: Vector,
+        dt: Real,
+    ) -> StepStats {
+        use rayon::prelude::*;
+        let wall = Instant::now();
+        let mut total = StepStats::default();
+        if blobs.len() < rayon::current_num_threads() {
+            for blob in blobs.iter_mut() {
+                add_stats(&mut total, self.step_parallel(blob, surface, gravity, dt));
+            }
+        } else {
+            let each: Vec<StepStats> = blobs
+                .par_iter_mut()
+                .map_init(FrfPipeline::new, |pipeline, blob| {
+                    pipeline.step(blob, surface, gravity, dt).clone()
+                })
+                .collect();
+            for s in &each {
+                add_stats(&mut total, s);
+            }
+        }
+        total.total_us = us(wall);
+        total.asleep = blobs.iter().all(|b| b.is_asleep());
+        total
+    }
+
+    /// The guards around the blob's model over one frame.
+    fn run<S: SlidingSurface + ?Sized, E: Exec<S> + Exec<()>>(
+        &mut self,
+        blob: &mut Blob,
+        surface: &S,
+        gravity: Vector,
+        dt: Real,
+        others: &[Vector],
+        others_velocity: &[Vector],
+    ) -> &StepStats {
+        let start = Instant::now();
+        self.report.clear();
+        if blob.status != BlobStatus::Active || !(dt > 0.0 && dt.is_finite()) || !is_finite(gravity)
+        {
+            return &self.report.stats;
+        }
+        let frame = Frame {
+            gravity,
+            dt,
+            others,
+            others_velocity,
+        };
+        let Self {
+            paper,
+            calibrated,
+            backup,
+            report,
+        } = self;
+        match blob.params.model {
+            ModelKind::Paper => guarded::<_, S, E>(paper, blob, surface, &frame, backup, report),
+            ModelKind::Calibrated => {
+                guarded::<_, S, E>(calibrated, blob, surface, &frame, backup, report)
+            }
+        }
+        self.report.stats.total_us = us(start);
+        &self.report.stats
+    }
+}
+
+/// One frame of `model` inside the guards: sleep, backup, the model, freeze, settle.
+fn guarded<M: Model, S: SlidingSurface + ?Sized, E: Exec<S> + Exec<()>>(
+    model: &mut M,
+    blob: &mut Blob,
+    surface: &S,
+    frame: &Frame,
+    backup: &mut Backup,
+    out: &mut StepReport,
+) {
+    if guard::sleeps_through(blob, surface.revision(), frame) {
+        out.stats.asleep = true;
+        return;
+    }
+    backup.save(blob);
+    model.advance::<S, E>(blob, surface, frame, out);
+    guard::contain(model, blob, backup);
+    guard::settle(blob, frame.dt - out.stats.dropped_time);
+}
