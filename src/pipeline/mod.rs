@@ -9,7 +9,7 @@
 //! finite state, and `settle` puts a blob that has come to rest to sleep.
 //!
 //! The per-point stages run one point after the other, or with the `parallel` feature on
-//! rayon's threads ([`FrfPipeline::step_parallel`], [`FrfPipeline::step_all_parallel`]) with
+//! rayon's threads (`FrfPipeline::step_parallel`, `FrfPipeline::step_all_parallel`) with
 //! the same bits. [`FixedStep`] is the fixed-step accumulator for scenes stepped rapier-style.
 
 mod fixed_step;
