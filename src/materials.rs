@@ -23,6 +23,7 @@
 //! Reynolds numbers that say where lubrication theory stops holding.
 
 use crate::math::Real;
+use crate::params::Choice;
 
 /// A material with measured properties. See each variant for its source.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -116,20 +117,12 @@ impl Material {
 
     /// Its name in config files (`material = basaltic_lava`).
     pub fn name(self) -> &'static str {
-        match self {
-            Material::BasalticLava => "basaltic_lava",
-            Material::AndesiticLava => "andesitic_lava",
-            Material::Honey => "honey",
-            Material::GoldenSyrup => "golden_syrup",
-            Material::WetMud => "wet_mud",
-            Material::PvaGlue => "pva_glue",
-        }
+        Choice::name(self)
     }
 
     /// The material of a config-file name, if it is one.
     pub fn from_name(name: &str) -> Option<Material> {
-        let name = name.trim().to_ascii_lowercase();
-        Self::ALL.into_iter().find(|m| m.name() == name)
+        <Self as Choice>::from_name(name)
     }
 
     /// Its density, viscosity and yield stress (sources in the variant's documentation).
@@ -149,6 +142,20 @@ impl Material {
         }
     }
 }
+
+// The names in config files, in the order of `Material::ALL`.
+impl Choice for Material {
+    const NAMES: &'static [&'static str] = &[
+        "basaltic_lava",
+        "andesitic_lava",
+        "honey",
+        "golden_syrup",
+        "wet_mud",
+        "pva_glue",
+    ];
+    const ALL: &'static [Self] = &Material::ALL;
+}
+crate::params::value::choice_value!(Material);
 
 impl std::fmt::Display for Material {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -180,6 +187,21 @@ mod tests {
         assert!((p.yield_stress as f64 / tau - 1.0).abs() < 0.01, "{tau}");
         assert!((p.viscosity as f64 / eta - 1.0).abs() < 0.01, "{eta}");
         assert!((p.density as f64 / rho - 1.0).abs() < 0.01, "{rho}");
+    }
+
+    #[test]
+    fn every_material_lies_in_the_parameter_table_ranges() {
+        // A preset the table would refuse could not be written back to a config file.
+        for m in Material::ALL {
+            let p = crate::FluidParams::preset(m);
+            p.validate().unwrap();
+            for key in ["density", "viscosity", "yield_stress"] {
+                let mut q = crate::FluidParams::default();
+                q.set("model", "calibrated").unwrap();
+                q.set(key, &p.get(key).unwrap()).unwrap();
+            }
+        }
+        assert_eq!(Material::NAMES.len(), Material::ALL.len());
     }
 
     #[test]
