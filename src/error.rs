@@ -17,9 +17,10 @@ pub struct ParamError {
 
 impl ParamError {
     pub(crate) fn new(key: &str, value: impl ToString, reason: impl Into<String>) -> Self {
+        // A value pasted by mistake (a whole file on one line) is quoted, not echoed.
         Self {
-            key: key.to_string(),
-            value: value.to_string(),
+            key: crate::io::text::clip(key, 80),
+            value: crate::io::text::clip(&value.to_string(), 80),
             reason: reason.into(),
         }
     }
@@ -192,6 +193,35 @@ pub enum ConfigError {
         /// Line number (1-based) of the offending key.
         line: usize,
         /// What is wrong with the value.
+        source: ParamError,
+    },
+    /// The file as a whole cannot be used: it is not UTF-8 text, it is too large, or (with no
+    /// line to blame) what it describes cannot be built.
+    #[error("{}{}: {reason}", file.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Text {
+        /// The file.
+        file: PathBuf,
+        /// The first line that is not UTF-8, when that is the fault.
+        line: Option<usize>,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A key the file must set is not set.
+    #[error("{}: `{key}` is not set (add a line `{key} = {example}`)", file.display())]
+    Missing {
+        /// The file.
+        file: PathBuf,
+        /// The key.
+        key: &'static str,
+        /// A value to show in the hint.
+        example: &'static str,
+    },
+    /// The file's values together are invalid, and no line of the file set the key named.
+    #[error("{}: {source}", file.display())]
+    Invalid {
+        /// The file.
+        file: PathBuf,
+        /// What is wrong.
         source: ParamError,
     },
     /// A file that the config refers to could not be loaded.

@@ -6,7 +6,9 @@
 //! file changes nothing.
 
 use crate::error::ConfigError;
+use crate::io::text::{clip, read_text, TextError};
 use crate::params::{FluidParams, PARAM_SPECS};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// One `key=value` line of a config file.
@@ -31,8 +33,15 @@ pub struct ConfigFile {
 
 impl ConfigFile {
     /// Parses config text; `path` is only used to name the file in errors.
+    ///
+    /// A byte-order mark and `\r\n` or lone `\r` line endings are taken as [`read`](Self::read)
+    /// takes them.
     pub fn parse(text: &str, path: &Path) -> Result<Self, ConfigError> {
+        let text =
+            crate::io::text::normalize_newlines(text.strip_prefix('\u{feff}').unwrap_or(text));
         let mut lines: Vec<ConfigLine> = Vec::new();
+        // Where each key was first set: a map, so a file of many lines is read in n log n.
+        let mut first_line: BTreeMap<&str, usize> = BTreeMap::new();
         for (i, raw) in text.lines().enumerate() {
             let line = i + 1;
             let content = raw.split('#').next().unwrap_or("").trim();
@@ -43,7 +52,7 @@ impl ConfigFile {
                 return Err(ConfigError::Syntax {
                     file: path.to_path_buf(),
                     line,
-                    text: raw.trim().to_string(),
+                    text: clip(raw.trim(), 80),
                 });
             };
             let (key, value) = (k.trim(), v.trim());
@@ -51,17 +60,18 @@ impl ConfigFile {
                 return Err(ConfigError::Syntax {
                     file: path.to_path_buf(),
                     line,
-                    text: raw.trim().to_string(),
+                    text: clip(raw.trim(), 80),
                 });
             }
-            if let Some(first) = lines.iter().find(|l| l.key == key) {
+            if let Some(&first) = first_line.get(key) {
                 return Err(ConfigError::Duplicate {
                     file: path.to_path_buf(),
                     line,
-                    key: key.to_string(),
-                    first: first.line,
+                    key: clip(key, 80),
+                    first,
                 });
             }
+            first_line.insert(key, line);
             lines.push(ConfigLine {
                 line,
                 key: key.to_string(),
@@ -74,11 +84,22 @@ impl ConfigFile {
         })
     }
 
-    /// Reads and parses a file.
+    /// Reads and parses a file: UTF-8 with or without a byte-order mark, any line endings,
+    /// at most [`MAX_TEXT_BYTES`](crate::io::text::MAX_TEXT_BYTES).
     pub fn read(path: &Path) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
-            file: path.to_path_buf(),
-            source,
+        let file = path.to_path_buf();
+        let text = read_text(path).map_err(|e| match e {
+            TextError::Io(source) => ConfigError::Io { file, source },
+            TextError::Encoding { line } => ConfigError::Text {
+                file,
+                line: Some(line),
+                reason: "not UTF-8 text (save the file as UTF-8)".into(),
+            },
+            e @ TextError::TooLarge { .. } => ConfigError::Text {
+                file,
+                line: None,
+                reason: e.to_string(),
+            },
         })?;
         Self::parse(&text, path)
     }
@@ -103,7 +124,7 @@ impl ConfigFile {
         ConfigError::UnknownKey {
             file: self.path.clone(),
             line: line.line,
-            key: line.key.clone(),
+            key: clip(&line.key, 80),
             hint: suggest(&line.key, known)
                 .map(|s| format!(" (did you mean `{s}`?)"))
                 .unwrap_or_default(),
@@ -144,14 +165,23 @@ impl ConfigFile {
                 source,
             })?;
         }
-        next.validate().map_err(|source| ConfigError::Value {
-            file: self.path.clone(),
-            line: mine
-                .iter()
-                .find(|(_, k)| *k == source.key)
-                .map(|(l, _)| l.line)
-                .unwrap_or(0),
-            source,
+        next.validate().map_err(|source| {
+            // The key's own line, else the line that switched the model or the preset.
+            let line = ["", "model", "material", "preset"].iter().find_map(|k| {
+                let k = if k.is_empty() { source.key.as_str() } else { k };
+                mine.iter().find(|(_, m)| *m == k).map(|(l, _)| l.line)
+            });
+            match line {
+                Some(line) => ConfigError::Value {
+                    file: self.path.clone(),
+                    line,
+                    source,
+                },
+                None => ConfigError::Invalid {
+                    file: self.path.clone(),
+                    source,
+                },
+            }
         })?;
         Ok(next)
     }
@@ -163,9 +193,14 @@ pub fn read_fluid_params(path: &Path, base: &FluidParams) -> Result<FluidParams,
 }
 
 /// The known key closest to `key` (edit distance at most 3), for "did you mean".
+///
+/// Keys whose lengths differ by more than 3 cannot be that close and are not compared, so a
+/// huge unknown key costs no more than a short one.
 pub fn suggest<'a>(key: &str, known: &[&'a str]) -> Option<&'a str> {
+    let len = key.chars().count();
     known
         .iter()
+        .filter(|k| k.chars().count().abs_diff(len) <= 3)
         .map(|k| (edit_distance(key, k), *k))
         .filter(|(d, _)| *d <= 3)
         .min()

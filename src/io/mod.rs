@@ -4,3 +4,4 @@ pub mod config;
 pub mod obj;
 pub mod report;
 pub mod scene;
+pub mod text;

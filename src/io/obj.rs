@@ -34,12 +34,13 @@ impl ObjMesh {
     }
 }
 
+/// The largest coordinate an OBJ vertex may have, m: squared distances stay well inside
+/// `f32`, and a centimetre is still resolved.
+pub const MAX_COORDINATE: f32 = 1e6;
+
 /// Where each loaded vertex stands in the file: tobj renumbers vertices in the order faces
 /// use them, so the file's `v` lines are matched by their exact coordinates.
-fn source_lines(path: &Path, positions: &[Vector]) -> Vec<(usize, usize)> {
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return Vec::new();
-    };
+fn source_lines(text: &str, positions: &[Vector]) -> Vec<(usize, usize)> {
     let mut by_bits: Vec<([u32; 3], usize, usize)> = Vec::new();
     for (line, l) in text.lines().enumerate() {
         let mut it = l.split_whitespace();
@@ -72,13 +73,60 @@ fn source_lines(path: &Path, positions: &[Vector]) -> Vec<(usize, usize)> {
         .collect()
 }
 
+/// tobj on text (materials are not wanted: the loader refuses every `mtllib`).
+fn parse_obj(text: &str) -> tobj::LoadResult {
+    tobj::load_obj_buf(&mut text.as_bytes(), &tobj::GPU_LOAD_OPTIONS, |_| {
+        Err(tobj::LoadError::OpenFileFailed)
+    })
+}
+
+/// The 1-based line tobj stops at. tobj's errors name no line, but it parses line by line
+/// and stops at the first bad one, so the shortest failing prefix ends on it (found by
+/// bisection: about log2(lines) parses).
+fn failing_line(text: &str) -> Option<usize> {
+    let ends: Vec<usize> = text
+        .match_indices('\n')
+        .map(|(i, _)| i + 1)
+        .chain((!text.ends_with('\n')).then_some(text.len()))
+        .collect();
+    let fails = |k: usize| parse_obj(&text[..ends[k - 1]]).is_err();
+    let (mut lo, mut hi) = (1, ends.len());
+    if hi == 0 || !fails(hi) {
+        return None;
+    }
+    while lo < hi {
+        let mid = (lo + hi) / 2;
+        if fails(mid) {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    Some(lo)
+}
+
 /// Loads every object of an OBJ file as one triangulated mesh (one index per vertex).
+///
+/// The file may start with a byte-order mark and end its lines in any style; errors name the
+/// line at fault. Coordinates must be finite and within [`MAX_COORDINATE`].
 pub fn load_obj_mesh(path: &Path) -> Result<ObjMesh, MeshFileError> {
-    let (models, _materials) =
-        tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS).map_err(|e| MeshFileError::Load {
-            file: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+    let load_error = |message: String| MeshFileError::Load {
+        file: path.to_path_buf(),
+        message,
+    };
+    let text = crate::io::text::read_text(path).map_err(|e| load_error(e.to_string()))?;
+    let (models, _materials) = parse_obj(&text).map_err(|e| {
+        load_error(match failing_line(&text) {
+            Some(n) => {
+                let line = text.lines().nth(n - 1).unwrap_or("");
+                format!(
+                    "line {n}: {e}: `{}`",
+                    crate::io::text::clip(line.trim(), 80)
+                )
+            }
+            None => e.to_string(),
+        })
+    })?;
     let mut out = ObjMesh::default();
     let mut uvs = Vec::new();
     let mut all_uvs = true;
@@ -110,7 +158,17 @@ pub fn load_obj_mesh(path: &Path) -> Result<ObjMesh, MeshFileError> {
     if all_uvs && !uvs.is_empty() {
         out.uvs = Some(uvs);
     }
-    out.source = source_lines(path, &out.positions);
+    out.source = source_lines(&text, &out.positions);
+    let bad = out
+        .positions
+        .iter()
+        .position(|p| !p.is_finite() || p.abs().max_element() > MAX_COORDINATE);
+    if let Some(v) = bad {
+        return Err(load_error(format!(
+            "vertex coordinates must be finite and within {MAX_COORDINATE:e} m{}",
+            out.locate(&[v])
+        )));
+    }
     Ok(out)
 }
 

@@ -24,7 +24,7 @@
 use crate::error::ConfigError;
 use crate::io::config::{ConfigFile, ConfigLine};
 use crate::math::{Real, Vector};
-use crate::params::FluidParams;
+use crate::params::{FluidParams, Range};
 use crate::rest_shape::RestShape;
 use crate::surface::ParrySurface;
 use crate::terrain::{self, ParametricHeightmap, WaveCombine};
@@ -185,6 +185,69 @@ const SCENE_KEYS: &[&str] = &[
     "report_interval",
 ];
 
+/// The frame step `dt`, s: from a 100 kHz step to one step a second. The runner's `--dt`
+/// takes the same range.
+pub const DT_RANGE: Range = Range::closed(1e-5, 1.0);
+/// How long a run lasts (`duration`), s: up to a day.
+pub const DURATION_RANGE: Range = Range::closed(0.0, 86_400.0);
+/// How often a run reports (`report_interval`, and the runner's `--interval`), s: at least
+/// 0.1 ms, so one frame of at most 1 s holds at most 10 000 reports.
+pub const REPORT_INTERVAL_RANGE: Range = Range::closed(1e-4, 86_400.0);
+/// Gravity's magnitude (`gravity`), m/s^2: up to 100 g.
+pub const GRAVITY_RANGE: Range = Range::closed(0.0, 1e3);
+/// Each coordinate of a position (`blob.position`, `launch_position`), m: where `f32` still
+/// resolves a centimetre.
+pub const POSITION_RANGE: Range = Range::closed(-1e5, 1e5);
+/// Each component of a velocity (`blob.velocity`, `launch_velocity`), m/s: about three times
+/// the speed of sound in air, far beyond any flow.
+pub const VELOCITY_RANGE: Range = Range::closed(-1e3, 1e3);
+/// A length of the scene's shapes (`terrain.size`, `cap.radius`, `cap.height`,
+/// `terrain.width`, a terrain `.info`'s `size_x` / `size_z`), m.
+pub const LENGTH_RANGE: Range = Range::closed(1e-3, 1e5);
+/// Any other real of a scene or terrain file (heights, curvatures, amplitudes, frequencies,
+/// phases, offsets, the fall direction): finite, and small enough that the terrain it shapes
+/// stays finite in `f32`.
+pub const REAL_RANGE: Range = Range::closed(-1e4, 1e4);
+/// The most control points or SV vertices a blob read from a file may have (`cap.points`,
+/// `cap.control_points`, an OBJ fluid mesh's vertices): the paper's all-pairs repulsion
+/// costs n^2 pairs a step, 4e8 here, and a blob this size needs some 10 MB.
+pub const MAX_BLOB_POINTS: u64 = 20_000;
+/// A cap's vertex count (`cap.points`; `cap.control_points` may also be 0, "as many").
+pub const CAP_POINTS_RANGE: Range = Range::whole(4, MAX_BLOB_POINTS);
+/// A cap's ring count (`cap.rings`, `cap.control_rings`): 100 rings already need 12 600
+/// vertices.
+pub const CAP_RINGS_RANGE: Range = Range::whole(1, 100);
+
+/// A number in `range`; `1/60` style fractions are accepted.
+fn bounded(f: &ConfigFile, l: &ConfigLine, range: Range) -> Result<Real, ConfigError> {
+    let v = real(f, l)?;
+    range
+        .check(&l.key, v as f64)
+        .map_err(|e| value_error(f, l, &e.reason))?;
+    Ok(v)
+}
+
+/// A whole number in `range`.
+fn count_in(f: &ConfigFile, l: &ConfigLine, range: Range) -> Result<usize, ConfigError> {
+    let n = count(f, l)?;
+    range
+        .check(&l.key, n as f64)
+        .map_err(|e| value_error(f, l, &e.reason))?;
+    Ok(n)
+}
+
+/// An error about the file as a whole (`l` is `None`) or about one of its lines.
+fn line_error(f: &ConfigFile, l: Option<&ConfigLine>, message: String) -> ConfigError {
+    match l {
+        Some(l) => reference_error(f, l, message),
+        None => ConfigError::Text {
+            file: f.path.clone(),
+            line: None,
+            reason: message,
+        },
+    }
+}
+
 fn value_error(f: &ConfigFile, l: &ConfigLine, reason: &str) -> ConfigError {
     ConfigError::Value {
         file: f.path.clone(),
@@ -210,25 +273,34 @@ fn real(f: &ConfigFile, l: &ConfigLine) -> Result<Real, ConfigError> {
     })
 }
 
-fn positive(f: &ConfigFile, l: &ConfigLine) -> Result<Real, ConfigError> {
-    let v = real(f, l)?;
-    if v > 0.0 {
-        Ok(v)
-    } else {
-        Err(value_error(f, l, "must be > 0"))
-    }
+/// A length, m ([`LENGTH_RANGE`]).
+fn length(f: &ConfigFile, l: &ConfigLine) -> Result<Real, ConfigError> {
+    bounded(f, l, LENGTH_RANGE)
 }
 
-fn vector(f: &ConfigFile, l: &ConfigLine) -> Result<Vector, ConfigError> {
+/// Any other real ([`REAL_RANGE`]).
+fn plain(f: &ConfigFile, l: &ConfigLine) -> Result<Real, ConfigError> {
+    bounded(f, l, REAL_RANGE)
+}
+
+/// `x, y, z`, each component in `range`.
+fn vector(f: &ConfigFile, l: &ConfigLine, range: Range) -> Result<Vector, ConfigError> {
     let parts: Vec<Option<Real>> = l
         .value
         .split(',')
         .map(|s| s.trim().parse::<Real>().ok().filter(|v| v.is_finite()))
         .collect();
-    match parts.as_slice() {
-        [Some(x), Some(y), Some(z)] => Ok(Vector::new(*x, *y, *z)),
-        _ => Err(value_error(f, l, "expected three finite numbers `x, y, z`")),
+    let [Some(x), Some(y), Some(z)] = parts.as_slice() else {
+        return Err(value_error(f, l, "expected three finite numbers `x, y, z`"));
+    };
+    if [x, y, z].iter().any(|c| !range.contains(**c as f64)) {
+        return Err(value_error(
+            f,
+            l,
+            &format!("each of `x, y, z` must be in {range}"),
+        ));
     }
+    Ok(Vector::new(*x, *y, *z))
 }
 
 fn count(f: &ConfigFile, l: &ConfigLine) -> Result<usize, ConfigError> {
@@ -289,17 +361,14 @@ impl RunSettings {
     fn read(&mut self, f: &ConfigFile, l: &ConfigLine, key: &str) -> Result<bool, ConfigError> {
         match key {
             "gravity" => {
-                let g = real(f, l)?;
-                if g < 0.0 {
-                    return Err(value_error(f, l, "must be >= 0 (it points down)"));
-                }
-                self.gravity = g;
+                self.gravity = bounded(f, l, GRAVITY_RANGE)
+                    .map_err(|_| value_error(f, l, "must be in [0, 1000] (it points down)"))?
             }
-            "dt" => self.dt = positive(f, l)?,
-            "duration" => self.duration = real(f, l)?.max(0.0),
-            "report_interval" => self.report_interval = positive(f, l)?,
-            "blob.position" | "launch_position" => self.position = vector(f, l)?,
-            "blob.velocity" | "launch_velocity" => self.velocity = vector(f, l)?,
+            "dt" => self.dt = bounded(f, l, DT_RANGE)?,
+            "duration" => self.duration = bounded(f, l, DURATION_RANGE)?,
+            "report_interval" => self.report_interval = bounded(f, l, REPORT_INTERVAL_RANGE)?,
+            "blob.position" | "launch_position" => self.position = vector(f, l, POSITION_RANGE)?,
+            "blob.velocity" | "launch_velocity" => self.velocity = vector(f, l, VELOCITY_RANGE)?,
             _ => return Ok(false),
         }
         Ok(true)
@@ -319,17 +388,17 @@ pub fn read_terrain_info(path: &Path, mesh: &Path) -> Result<TerrainSpec, Config
                 "parametric" => parametric = true,
                 _ => return Err(value_error(&f, l, "expected mesh or parametric")),
             },
-            "size_x" => p.size_x = positive(&f, l)?,
-            "size_z" => p.size_z = positive(&f, l)?,
+            "size_x" => p.size_x = length(&f, l)?,
+            "size_z" => p.size_z = length(&f, l)?,
             "samples_x" => p.samples_x = count(&f, l)?,
             "samples_z" => p.samples_z = count(&f, l)?,
-            "amplitude_x" => p.amplitude_x = real(&f, l)?,
-            "frequency_x" => p.frequency_x = real(&f, l)?,
-            "phase_x" => p.phase_x = real(&f, l)?,
-            "amplitude_z" => p.amplitude_z = real(&f, l)?,
-            "frequency_z" => p.frequency_z = real(&f, l)?,
-            "phase_z" => p.phase_z = real(&f, l)?,
-            "offset" => p.offset = real(&f, l)?,
+            "amplitude_x" => p.amplitude_x = plain(&f, l)?,
+            "frequency_x" => p.frequency_x = plain(&f, l)?,
+            "phase_x" => p.phase_x = plain(&f, l)?,
+            "amplitude_z" => p.amplitude_z = plain(&f, l)?,
+            "frequency_z" => p.frequency_z = plain(&f, l)?,
+            "phase_z" => p.phase_z = plain(&f, l)?,
+            "offset" => p.offset = plain(&f, l)?,
             "combine" => {
                 p.combine = match l.value.as_str() {
                     "sum" => WaveCombine::Sum,
@@ -363,6 +432,10 @@ fn fluid_from_mesh(
     control: Option<&ConfigLine>,
 ) -> Result<(PathBuf, Arc<RestShape>, FluidParams), ConfigError> {
     let mesh = f.resolve(&l.value);
+    check_blob_mesh_size(f, l, &mesh)?;
+    if let Some(c) = control {
+        check_blob_mesh_size(f, c, &f.resolve(&c.value))?;
+    }
     let rest = match control {
         Some(c) => RestShape::from_objs(&f.resolve(&c.value), &mesh)
             .map_err(|e| reference_error(f, c, e.to_string()))?,
@@ -375,6 +448,30 @@ fn fluid_from_mesh(
         FluidParams::default()
     };
     Ok((mesh, Arc::new(rest), params))
+}
+
+/// Refuses a blob mesh of more than [`MAX_BLOB_POINTS`] vertices before it is built (the
+/// setup's cost grows as the square of the count). An unreadable file is left to the loader,
+/// which names the fault.
+fn check_blob_mesh_size(f: &ConfigFile, l: &ConfigLine, mesh: &Path) -> Result<(), ConfigError> {
+    let Ok(text) = crate::io::text::read_text(mesh) else {
+        return Ok(());
+    };
+    let n = text
+        .lines()
+        .filter(|line| line.trim_start().starts_with("v "))
+        .count() as u64;
+    if n > MAX_BLOB_POINTS {
+        return Err(reference_error(
+            f,
+            l,
+            format!(
+                "{}: {n} vertices, more than the {MAX_BLOB_POINTS} a blob may have",
+                mesh.display()
+            ),
+        ));
+    }
+    Ok(())
 }
 
 impl Scene {
@@ -404,14 +501,14 @@ impl Scene {
                 _ => return Err(f.unknown(l, CONFIG_KEYS)),
             }
         }
-        let missing = |key: &str| ConfigError::Reference {
+        let missing = |key, example| ConfigError::Missing {
             file: f.path.clone(),
-            line: 0,
-            message: format!("`{key}` is not set"),
+            key,
+            example,
         };
-        let fluid = fluid.ok_or_else(|| missing("fluid"))?;
+        let fluid = fluid.ok_or_else(|| missing("fluid", "fluido.obj"))?;
         let (fluid_mesh, rest, params) = fluid_from_mesh(&f, fluid, control)?;
-        let (terrain, line) = terrain.ok_or_else(|| missing("terrain"))?;
+        let (terrain, line) = terrain.ok_or_else(|| missing("terrain", "terreno.obj"))?;
         let surface = terrain.build().map_err(|m| reference_error(&f, line, m))?;
         Ok(run.scene(terrain, surface, Some(fluid_mesh), rest, params))
     }
@@ -432,20 +529,25 @@ impl Scene {
             }
             match l.key.as_str() {
                 "terrain" => kind = Some(l),
-                "terrain.size" => size = positive(&f, l)?,
-                "terrain.y" => y = real(&f, l)?,
+                "terrain.size" => size = length(&f, l)?,
+                "terrain.y" => y = plain(&f, l)?,
                 "terrain.angle" => angle = real(&f, l)?,
-                "terrain.fall" => fall = real(&f, l)?,
-                "terrain.curvature" => curvature = real(&f, l)?,
-                "terrain.height" => height = real(&f, l)?,
-                "terrain.width" => width = positive(&f, l)?,
+                "terrain.fall" => fall = plain(&f, l)?,
+                "terrain.curvature" => curvature = plain(&f, l)?,
+                "terrain.height" => height = plain(&f, l)?,
+                "terrain.width" => width = length(&f, l)?,
                 "fluid" => fluid_line = Some(l),
-                "cap.radius" => cap.0 = positive(&f, l)?,
-                "cap.height" => cap.1 = positive(&f, l)?,
-                "cap.rings" => cap.2 = count(&f, l)?,
-                "cap.points" => cap.3 = count(&f, l)?,
-                "cap.control_points" => control_points = count(&f, l)?,
-                "cap.control_rings" => control_rings = Some(count(&f, l)?),
+                "cap.radius" => cap.0 = length(&f, l)?,
+                "cap.height" => cap.1 = length(&f, l)?,
+                "cap.rings" => cap.2 = count_in(&f, l, CAP_RINGS_RANGE)?,
+                "cap.points" => cap.3 = count_in(&f, l, CAP_POINTS_RANGE)?,
+                "cap.control_points" => {
+                    control_points = count(&f, l)?;
+                    if control_points != 0 {
+                        count_in(&f, l, CAP_POINTS_RANGE)?;
+                    }
+                }
+                "cap.control_rings" => control_rings = Some(count_in(&f, l, CAP_RINGS_RANGE)?),
                 "control_mesh" => control = Some(l),
                 k if k.starts_with("fluid.") && FluidParams::is_key(&k[6..]) => {}
                 _ => {
@@ -491,9 +593,7 @@ impl Scene {
                 }
             }
         };
-        let surface = terrain
-            .build()
-            .map_err(|m| reference_error(&f, kind.unwrap_or(&f.lines[0]), m))?;
+        let surface = terrain.build().map_err(|m| line_error(&f, kind, m))?;
         let (fluid_mesh, rest, base) = match fluid_line {
             Some(l) if l.value != "cap" => {
                 let (m, r, p) = fluid_from_mesh(&f, l, control)?;
@@ -518,9 +618,8 @@ impl Scene {
                     RestShape::coarse_cap(cap.0, cap.1, rings, points, c_rings, control_points)
                         .map_err(|e| reference_error(&f, l, e.to_string()))?
                 } else {
-                    RestShape::cap(cap.0, cap.1, rings, points).map_err(|e| {
-                        reference_error(&f, other.unwrap_or(&f.lines[0]), e.to_string())
-                    })?
+                    RestShape::cap(cap.0, cap.1, rings, points)
+                        .map_err(|e| line_error(&f, other, e.to_string()))?
                 };
                 (None, Arc::new(rest), FluidParams::default())
             }
@@ -538,13 +637,17 @@ impl Scene {
         }
     }
 
-    /// Builds the scene's blob on its surface.
+    /// Builds the scene's blob on its surface, and checks that its repulsion is stable at the
+    /// scene's frame step `dt` ([`FluidParams::check_stiffness`]: with `max_substep = 0`
+    /// every frame is one step). A runner that steps at another `dt` sets it first.
     pub fn blob(&self) -> Result<crate::Blob, crate::BlobError> {
-        crate::BlobBuilder::new(self.rest.clone())
+        let blob = crate::BlobBuilder::new(self.rest.clone())
             .params(self.params.clone())
             .position(self.position)
             .velocity(self.velocity)
-            .build(&self.surface)
+            .build(&self.surface)?;
+        self.params.check_stiffness(blob.stable_dt(), self.dt)?;
+        Ok(blob)
     }
 
     /// Gravity as a vector, m/s^2.
