@@ -218,6 +218,10 @@ pub const CAP_POINTS_RANGE: Range = Range::whole(4, MAX_BLOB_POINTS);
 /// vertices.
 pub const CAP_RINGS_RANGE: Range = Range::whole(1, 100);
 
+/// A parametric terrain's samples per side (a terrain `.info`'s `samples_x`, `samples_z`):
+/// 2049 x 2049 heights are 16 MB, and the terrain builder's limit of 8193 would be 268 MB.
+pub const TERRAIN_SAMPLES_RANGE: Range = Range::whole(2, 2049);
+
 /// A number in `range`; `1/60` style fractions are accepted.
 fn bounded(f: &ConfigFile, l: &ConfigLine, range: Range) -> Result<Real, ConfigError> {
     let v = real(f, l)?;
@@ -390,8 +394,8 @@ pub fn read_terrain_info(path: &Path, mesh: &Path) -> Result<TerrainSpec, Config
             },
             "size_x" => p.size_x = length(&f, l)?,
             "size_z" => p.size_z = length(&f, l)?,
-            "samples_x" => p.samples_x = count(&f, l)?,
-            "samples_z" => p.samples_z = count(&f, l)?,
+            "samples_x" => p.samples_x = count_in(&f, l, TERRAIN_SAMPLES_RANGE)?,
+            "samples_z" => p.samples_z = count_in(&f, l, TERRAIN_SAMPLES_RANGE)?,
             "amplitude_x" => p.amplitude_x = plain(&f, l)?,
             "frequency_x" => p.frequency_x = plain(&f, l)?,
             "phase_x" => p.phase_x = plain(&f, l)?,
@@ -410,14 +414,6 @@ pub fn read_terrain_info(path: &Path, mesh: &Path) -> Result<TerrainSpec, Config
         }
     }
     if parametric {
-        for (key, n) in [("samples_x", p.samples_x), ("samples_z", p.samples_z)] {
-            if !(2..=8193).contains(&n) {
-                let l = f
-                    .get(key)
-                    .expect("a non-default count was read from the file");
-                return Err(value_error(&f, l, "must be in 2 to 8193"));
-            }
-        }
         Ok(TerrainSpec::Parametric(p))
     } else {
         Ok(TerrainSpec::Mesh(mesh.to_path_buf()))

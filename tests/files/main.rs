@@ -2,6 +2,8 @@
 
 mod data;
 mod errors;
+mod fuzz;
+mod inputs;
 mod runner;
 mod volcano;
 
