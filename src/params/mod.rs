@@ -7,6 +7,34 @@
 //! Parameters are set from code (the fields are public, or [`FluidParams::set`] by name) and
 //! from `parameter=value` files (see [`crate::io::config`]). [`FluidParams::validate`] checks
 //! every range; a blob is only built from valid parameters.
+//!
+//! Each parameter is one row of a table (its name, type, default, the paper's value, unit,
+//! range and effect), from which the struct, [`FluidParams::seed`], [`PARAM_SPECS`],
+//! `set`, `get`, `validate`, the README's table (`frf-run --params`) and the range errors
+//! are all generated, so they cannot drift apart.
+//!
+//! # What the readers guarantee
+//!
+//! - **Ranges.** Every range is finite ([`Range`]): a value outside it, NaN or infinite is a
+//!   [`ParamError`] (`parameter `adhesion` = 1.5: must be in [0, 1]`), and nothing is
+//!   changed. The bounds are physical (see the README's table) and keep the model's `f32`
+//!   arithmetic finite. Relations between parameters (a positive viscosity in the
+//!   calibrated model) are checked by [`FluidParams::validate`], and the repulsion's
+//!   stability at the step actually taken by [`FluidParams::check_stiffness`].
+//! - **Files** (`.info`, `config.txt`, `.scene`, OBJ) are UTF-8 with or without a
+//!   byte-order mark, with `\n`, `\r\n` or `\r` line endings, at most
+//!   [`MAX_TEXT_BYTES`](crate::io::text::MAX_TEXT_BYTES). Errors are
+//!   [`ConfigError`](crate::error::ConfigError)s or
+//!   [`MeshFileError`](crate::error::MeshFileError)s that name the file and the line
+//!   (`fluido.obj.info:3: unknown parameter `adhesoin` (did you mean `adhesion`?)`), quote
+//!   at most 80 characters of the input, and come in bounded time whatever the file holds.
+//! - **Sizes and run settings** read from scene files have the bounds of
+//!   [`crate::io::scene`] ([`DT_RANGE`](crate::io::scene::DT_RANGE),
+//!   [`REPORT_INTERVAL_RANGE`](crate::io::scene::REPORT_INTERVAL_RANGE),
+//!   [`MAX_BLOB_POINTS`](crate::io::scene::MAX_BLOB_POINTS), ...): a blob read from a file has
+//!   at most 20 000 points (some 10 MB, and a bounded time per step), a parametric terrain at
+//!   most 2049 x 2049 samples (16 MB of heights), an OBJ vertex coordinates within
+//!   [`MAX_COORDINATE`](crate::io::obj::MAX_COORDINATE).
 
 mod table;
 pub(crate) mod value;

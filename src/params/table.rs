@@ -170,7 +170,7 @@ param_table! {
             "Pa", Range::closed(0.0, 1e7); "calibrated: no flow thinner than h_c = yield_stress/(density g sin theta)";
         /// `F_max`, the repulsion at `d_min` and below, N. Higher spreads faster and wider.
         max_repulsion: Real = 5.0, seed 1.0;
-            "N", Range::closed(0.0, 1e6); "F_max; spreads faster and, with the mean-distance rule, wider";
+            "N", Range::closed(0.0, 1e8); "F_max; spreads faster and, with the mean-distance rule, wider";
         /// The repulsion kernel's shape.
         kernel: KernelShape = KernelShape::Linear;
             "-"; "repulsion kernel shape";
