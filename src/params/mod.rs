@@ -183,7 +183,9 @@ impl FluidParams {
                     .and_then(|s| s.access)
                     .ok_or_else(|| ParamError::new(key, value, "unknown parameter"))?;
                 (access.set)(&mut next, key, value)?;
-                next.check_one(key)?;
+                // Quoted as the user wrote it, not as f32 prints it (3e38, not 39 digits).
+                next.check_one(key)
+                    .map_err(|e| ParamError::new(key, value.trim(), e.reason))?;
             }
         }
         *self = next;
@@ -252,9 +254,16 @@ impl FluidParams {
         let Some((range, access)) = spec(key).and_then(|s| Some((s.range, s.access?))) else {
             return Ok(());
         };
-        range
-            .check(key, (access.number)(self))
-            .map_err(|e| ParamError::new(key, (access.get)(self), e.reason))?;
+        range.check(key, (access.number)(self)).map_err(|e| {
+            // As `get` writes it, unless f32 would print dozens of digits (3e38).
+            let shown = (access.get)(self);
+            let shown = if shown.len() > 16 {
+                format!("{:e}", (access.number)(self) as Real)
+            } else {
+                shown
+            };
+            ParamError::new(key, shown, e.reason)
+        })?;
         // The film law divides by the viscosity.
         if key == "viscosity" && self.model == ModelKind::Calibrated && self.viscosity <= 0.0 {
             return Err(ParamError::new(
@@ -325,6 +334,43 @@ mod tests {
     fn defaults_and_seed_are_valid() {
         FluidParams::default().validate().unwrap();
         FluidParams::seed().validate().unwrap();
+    }
+
+    #[test]
+    fn every_range_is_finite_and_its_ends_hold() {
+        // No key accepts a value that overflows f32 arithmetic; each range refuses just
+        // beyond its ends and accepts its ends (or 0 for `0 or [lo, hi]`).
+        for s in PARAM_SPECS.iter().filter(|s| s.access.is_some()) {
+            let Range::Real { lo, hi, .. } = s.range else {
+                continue;
+            };
+            assert!(lo.is_finite() && hi.is_finite() && hi <= 1e13, "{}", s.key);
+            let mut p = FluidParams::default();
+            p.model = ModelKind::Paper;
+            assert!(
+                p.set(s.key, &(hi * 10.0 + 1.0).to_string()).is_err(),
+                "{}",
+                s.key
+            );
+            assert!(p.set(s.key, &(lo - 1.0).to_string()).is_err(), "{}", s.key);
+            assert!(p.set(s.key, &hi.to_string()).is_ok(), "{}", s.key);
+        }
+    }
+
+    #[test]
+    fn an_out_of_range_value_is_quoted_as_written() {
+        let mut p = FluidParams::default();
+        let e = p.set("point_mass", "3e38").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "parameter `point_mass` = 3e38: must be in [1e-6, 1e6]"
+        );
+        let e = p.set("max_substep", "1e-30").unwrap_err();
+        assert_eq!(e.reason, "must be 0 or [1e-6, 1]");
+        p.point_mass = 3e38;
+        assert_eq!(p.validate().unwrap_err().value, "3e38");
+        let e = p.set("max_substeps", "5000000000").unwrap_err();
+        assert_eq!(e.reason, "must be in 1 to 100000");
     }
 
     #[test]
