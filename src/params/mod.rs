@@ -300,14 +300,14 @@ impl FluidParams {
             ))
         };
         if self.max_substep > 0.0 {
-            if stable_dt * (self.max_substeps as Real) < self.reference_dt {
+            if stable_dt.is_nan() || stable_dt * (self.max_substeps as Real) < self.reference_dt {
                 return too_stiff(format!(
                     "so one reference step of {:.4} s would need more than max_substeps = {} \
                      sub-steps",
                     self.reference_dt, self.max_substeps
                 ));
             }
-        } else if !(frame_dt <= stable_dt) {
+        } else if stable_dt.is_nan() || frame_dt.is_nan() || frame_dt > stable_dt {
             return too_stiff(format!(
                 "but with max_substep = 0 every frame of {frame_dt:.4} s is one step: lower \
                  max_repulsion or set max_substep"
@@ -346,7 +346,6 @@ mod tests {
             };
             assert!(lo.is_finite() && hi.is_finite() && hi <= 1e13, "{}", s.key);
             let mut p = FluidParams::default();
-            p.model = ModelKind::Paper;
             assert!(
                 p.set(s.key, &(hi * 10.0 + 1.0).to_string()).is_err(),
                 "{}",
