@@ -1,5 +1,6 @@
 //! Files in and out: the paper's `parameter=value` config files, and OBJ meshes.
 
+pub mod bounds;
 pub mod config;
 pub mod obj;
 pub mod report;

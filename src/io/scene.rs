@@ -22,9 +22,14 @@
 //! must be a cap covering the fluid mesh's footprint (see [`RestShape::from_meshes`]).
 
 use crate::error::ConfigError;
+use crate::io::bounds::{
+    bounded, count, count_in, length, line_error, plain, real, reference_error, value_error,
+    vector, CAP_POINTS_RANGE, CAP_RINGS_RANGE, DT_RANGE, DURATION_RANGE, GRAVITY_RANGE,
+    MAX_BLOB_POINTS, POSITION_RANGE, REPORT_INTERVAL_RANGE, TERRAIN_SAMPLES_RANGE, VELOCITY_RANGE,
+};
 use crate::io::config::{ConfigFile, ConfigLine};
 use crate::math::{Real, Vector};
-use crate::params::{FluidParams, Range};
+use crate::params::FluidParams;
 use crate::rest_shape::RestShape;
 use crate::surface::ParrySurface;
 use crate::terrain::{self, ParametricHeightmap, WaveCombine};
@@ -185,134 +190,6 @@ const SCENE_KEYS: &[&str] = &[
     "report_interval",
 ];
 
-/// The frame step `dt`, s: from a 100 kHz step to one step a second. The runner's `--dt`
-/// takes the same range.
-pub const DT_RANGE: Range = Range::closed(1e-5, 1.0);
-/// How long a run lasts (`duration`), s: up to a day.
-pub const DURATION_RANGE: Range = Range::closed(0.0, 86_400.0);
-/// How often a run reports (`report_interval`, and the runner's `--interval`), s: at least
-/// 0.1 ms, so one frame of at most 1 s holds at most 10 000 reports.
-pub const REPORT_INTERVAL_RANGE: Range = Range::closed(1e-4, 86_400.0);
-/// Gravity's magnitude (`gravity`), m/s^2: up to 100 g.
-pub const GRAVITY_RANGE: Range = Range::closed(0.0, 1e3);
-/// Each coordinate of a position (`blob.position`, `launch_position`), m: where `f32` still
-/// resolves a centimetre.
-pub const POSITION_RANGE: Range = Range::closed(-1e5, 1e5);
-/// Each component of a velocity (`blob.velocity`, `launch_velocity`), m/s: about three times
-/// the speed of sound in air, far beyond any flow.
-pub const VELOCITY_RANGE: Range = Range::closed(-1e3, 1e3);
-/// A length of the scene's shapes (`terrain.size`, `cap.radius`, `cap.height`,
-/// `terrain.width`, a terrain `.info`'s `size_x` / `size_z`), m.
-pub const LENGTH_RANGE: Range = Range::closed(1e-3, 1e5);
-/// Any other real of a scene or terrain file (heights, curvatures, amplitudes, frequencies,
-/// phases, offsets, the fall direction): finite, and small enough that the terrain it shapes
-/// stays finite in `f32`.
-pub const REAL_RANGE: Range = Range::closed(-1e4, 1e4);
-/// The most control points or SV vertices a blob read from a file may have (`cap.points`,
-/// `cap.control_points`, an OBJ fluid mesh's vertices): the paper's all-pairs repulsion
-/// costs n^2 pairs a step, 4e8 here, and a blob this size needs some 10 MB.
-pub const MAX_BLOB_POINTS: u64 = 20_000;
-/// A cap's vertex count (`cap.points`; `cap.control_points` may also be 0, "as many").
-pub const CAP_POINTS_RANGE: Range = Range::whole(4, MAX_BLOB_POINTS);
-/// A cap's ring count (`cap.rings`, `cap.control_rings`): 100 rings already need 12 600
-/// vertices.
-pub const CAP_RINGS_RANGE: Range = Range::whole(1, 100);
-
-/// A parametric terrain's samples per side (a terrain `.info`'s `samples_x`, `samples_z`):
-/// 2049 x 2049 heights are 16 MB, and the terrain builder's limit of 8193 would be 268 MB.
-pub const TERRAIN_SAMPLES_RANGE: Range = Range::whole(2, 2049);
-
-/// A number in `range`; `1/60` style fractions are accepted.
-fn bounded(f: &ConfigFile, l: &ConfigLine, range: Range) -> Result<Real, ConfigError> {
-    let v = real(f, l)?;
-    range
-        .check(&l.key, v as f64)
-        .map_err(|e| value_error(f, l, &e.reason))?;
-    Ok(v)
-}
-
-/// A whole number in `range`.
-fn count_in(f: &ConfigFile, l: &ConfigLine, range: Range) -> Result<usize, ConfigError> {
-    let n = count(f, l)?;
-    range
-        .check(&l.key, n as f64)
-        .map_err(|e| value_error(f, l, &e.reason))?;
-    Ok(n)
-}
-
-/// An error about the file as a whole (`l` is `None`) or about one of its lines.
-fn line_error(f: &ConfigFile, l: Option<&ConfigLine>, message: String) -> ConfigError {
-    match l {
-        Some(l) => reference_error(f, l, message),
-        None => ConfigError::Text {
-            file: f.path.clone(),
-            line: None,
-            reason: message,
-        },
-    }
-}
-
-fn value_error(f: &ConfigFile, l: &ConfigLine, reason: &str) -> ConfigError {
-    ConfigError::Value {
-        file: f.path.clone(),
-        line: l.line,
-        source: crate::error::ParamError::new(&l.key, &l.value, reason),
-    }
-}
-
-fn reference_error(f: &ConfigFile, l: &ConfigLine, message: String) -> ConfigError {
-    ConfigError::Reference {
-        file: f.path.clone(),
-        line: l.line,
-        message,
-    }
-}
-
-/// A number; `1/60` style fractions are accepted.
-fn real(f: &ConfigFile, l: &ConfigLine) -> Result<Real, ConfigError> {
-    crate::params::parse_real(&l.key, &l.value).map_err(|source| ConfigError::Value {
-        file: f.path.clone(),
-        line: l.line,
-        source,
-    })
-}
-
-/// A length, m ([`LENGTH_RANGE`]).
-fn length(f: &ConfigFile, l: &ConfigLine) -> Result<Real, ConfigError> {
-    bounded(f, l, LENGTH_RANGE)
-}
-
-/// Any other real ([`REAL_RANGE`]).
-fn plain(f: &ConfigFile, l: &ConfigLine) -> Result<Real, ConfigError> {
-    bounded(f, l, REAL_RANGE)
-}
-
-/// `x, y, z`, each component in `range`.
-fn vector(f: &ConfigFile, l: &ConfigLine, range: Range) -> Result<Vector, ConfigError> {
-    let parts: Vec<Option<Real>> = l
-        .value
-        .split(',')
-        .map(|s| s.trim().parse::<Real>().ok().filter(|v| v.is_finite()))
-        .collect();
-    let [Some(x), Some(y), Some(z)] = parts.as_slice() else {
-        return Err(value_error(f, l, "expected three finite numbers `x, y, z`"));
-    };
-    if [x, y, z].iter().any(|c| !range.contains(**c as f64)) {
-        return Err(value_error(
-            f,
-            l,
-            &format!("each of `x, y, z` must be in {range}"),
-        ));
-    }
-    Ok(Vector::new(*x, *y, *z))
-}
-
-fn count(f: &ConfigFile, l: &ConfigLine) -> Result<usize, ConfigError> {
-    l.value
-        .parse::<usize>()
-        .map_err(|_| value_error(f, l, "expected a whole number"))
-}
-
 /// Run settings shared by both file kinds, with their defaults.
 struct RunSettings {
     position: Vector,
@@ -365,8 +242,10 @@ impl RunSettings {
     fn read(&mut self, f: &ConfigFile, l: &ConfigLine, key: &str) -> Result<bool, ConfigError> {
         match key {
             "gravity" => {
-                self.gravity = bounded(f, l, GRAVITY_RANGE)
-                    .map_err(|_| value_error(f, l, "must be in [0, 1000] (it points down)"))?
+                self.gravity = bounded(f, l, GRAVITY_RANGE).map_err(|_| {
+                    let why = format!("{} (it points down)", GRAVITY_RANGE.requirement());
+                    value_error(f, l, &why)
+                })?
             }
             "dt" => self.dt = bounded(f, l, DT_RANGE)?,
             "duration" => self.duration = bounded(f, l, DURATION_RANGE)?,

@@ -29,9 +29,9 @@
 //!   (`fluido.obj.info:3: unknown parameter `adhesoin` (did you mean `adhesion`?)`), quote
 //!   at most 80 characters of the input, and come in bounded time whatever the file holds.
 //! - **Sizes and run settings** read from scene files have the bounds of
-//!   [`crate::io::scene`] ([`DT_RANGE`](crate::io::scene::DT_RANGE),
-//!   [`REPORT_INTERVAL_RANGE`](crate::io::scene::REPORT_INTERVAL_RANGE),
-//!   [`MAX_BLOB_POINTS`](crate::io::scene::MAX_BLOB_POINTS), ...): a blob read from a file has
+//!   [`crate::io::bounds`] ([`DT_RANGE`](crate::io::bounds::DT_RANGE),
+//!   [`REPORT_INTERVAL_RANGE`](crate::io::bounds::REPORT_INTERVAL_RANGE),
+//!   [`MAX_BLOB_POINTS`](crate::io::bounds::MAX_BLOB_POINTS), ...): a blob read from a file has
 //!   at most 20 000 points (some 10 MB, and a bounded time per step), a parametric terrain at
 //!   most 2049 x 2049 samples (16 MB of heights), an OBJ vertex coordinates within
 //!   [`MAX_COORDINATE`](crate::io::obj::MAX_COORDINATE).

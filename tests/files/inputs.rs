@@ -2,9 +2,10 @@
 //! misleading message: each is now a typed error naming the file, the line and the key, or
 //! reads as the user meant. One test per fault, named for it.
 
+use frf::io::bounds::{DT_RANGE, REPORT_INTERVAL_RANGE};
 use frf::io::config::read_fluid_params;
 use frf::io::obj::load_obj_mesh;
-use frf::io::scene::{Scene, DT_RANGE, REPORT_INTERVAL_RANGE};
+use frf::io::scene::Scene;
 use frf::{FluidParams, Real};
 use std::time::{Duration, Instant};
 
