@@ -55,14 +55,16 @@ fn scene() -> (PhysicsWorld, BlobSet) {
             adhesion: 0.88 + 0.02 * k as f32,
             ..FluidParams::default()
         };
-        blobs.insert(
-            FluidBlobBuilder::new(rest.clone())
-                .params(params)
-                .translation(at)
-                .linvel(throw)
-                .angvel(Vector::new(0.0, 0.5, 0.3)),
-            &mut world,
-        );
+        blobs
+            .insert(
+                FluidBlobBuilder::new(rest.clone())
+                    .params(params)
+                    .translation(at)
+                    .linvel(throw)
+                    .angvel(Vector::new(0.0, 0.5, 0.3)),
+                &mut world,
+            )
+            .expect("a valid blob");
     }
     (world, blobs)
 }

@@ -72,12 +72,14 @@ fn scene() -> (PhysicsWorld, BlobSet, Props) {
     let heavy_block = boxy(&mut world, on_ramp(-4.0, -5.2, 0.4), 0.4, 2.0e4);
     let rest = Arc::new(RestShape::cap(1.0, 0.5, 7, 201).expect("a cap"));
     let mut blobs = BlobSet::new();
-    blobs.insert(
-        FluidBlobBuilder::new(rest)
-            .translation(Vector::new(-8.5, 4.0, -6.0))
-            .linvel(Vector::new(1.0, 0.0, 0.0)),
-        &mut world,
-    );
+    blobs
+        .insert(
+            FluidBlobBuilder::new(rest)
+                .translation(Vector::new(-8.5, 4.0, -6.0))
+                .linvel(Vector::new(1.0, 0.0, 0.0)),
+            &mut world,
+        )
+        .expect("a valid blob");
     // The glue pool at x = 8 and the two balls above it.
     let glue = FluidParams {
         density: 1200.0,
@@ -86,12 +88,14 @@ fn scene() -> (PhysicsWorld, BlobSet, Props) {
         ..FluidParams::default()
     };
     let pool = Arc::new(RestShape::cap(2.5, 0.9, 10, 500).expect("a cap"));
-    blobs.insert(
-        FluidBlobBuilder::new(pool)
-            .params(glue)
-            .translation(Vector::new(8.0, 0.02, 6.0)),
-        &mut world,
-    );
+    blobs
+        .insert(
+            FluidBlobBuilder::new(pool)
+                .params(glue)
+                .translation(Vector::new(8.0, 0.02, 6.0)),
+            &mut world,
+        )
+        .expect("a valid blob");
     let ball = |world: &mut PhysicsWorld, at: Vector, density: f32| {
         let body = world.insert_body(RigidBodyBuilder::dynamic().translation(at));
         world.insert_collider(ColliderBuilder::ball(0.2).density(density), Some(body));

@@ -663,12 +663,14 @@ mod sph {
         let mut blobs = BlobSet::new();
         let mut fluid = FluidPipeline::new();
         let (y, _) = ground_at(deg, -5.0);
-        blobs.insert(
-            FluidBlobBuilder::new(seed_rest())
-                .params(params)
-                .translation(Vector::new(-5.0, y + 1.0, 0.0)),
-            &mut world,
-        );
+        blobs
+            .insert(
+                FluidBlobBuilder::new(seed_rest())
+                    .params(params)
+                    .translation(Vector::new(-5.0, y + 1.0, 0.0)),
+                &mut world,
+            )
+            .expect("a valid blob");
         let start = Vector::new(-5.0, 0.0, 0.0);
         let dt = world.integration_parameters.dt;
         let steps = (secs / dt).round() as usize;

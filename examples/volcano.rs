@@ -33,10 +33,14 @@ fn physics(scene: &Scene) -> RapierSim {
     let (mut world, _ground) = scene.rapier_world();
     let throw = scene.thrown_blob();
     let mut blobs = BlobSet::new();
-    let mut lava = blobs.insert(throw.clone(), &mut world);
+    let mut lava = blobs
+        .insert(throw.clone(), &mut world)
+        .expect("the scene's blob");
     RapierSim::new(world, blobs).on_relaunch(move |world, blobs| {
         blobs.remove(lava, world);
-        lava = blobs.insert(throw.clone(), world);
+        lava = blobs
+            .insert(throw.clone(), world)
+            .expect("the scene's blob");
     })
 }
 

@@ -1,226 +1,67 @@
-//! Blobs in a rapier scene: a set with generational handles, and the builder that spawns one.
+//! The blobs of a rapier scene on rapier's own [`Arena`]: generational handles, index-order
+//! iteration, and the world bound under which a blob is taken out.
 
-use crate::blob::{Blob, BlobBuilder};
-use crate::kernel::RepulsionKernel;
-use crate::laws::{AdhesionLaw, RedistributionLaw};
-use crate::math::{Pose, Real, Vector};
-use crate::params::FluidParams;
-use crate::rest_shape::RestShape;
-use rapier3d::prelude::{
-    ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle,
-};
-use std::sync::Arc;
+use super::builder::FluidBlobBuilder;
+use super::fluid_blob::{FluidBlob, State};
+use super::spawn::{self, InsertError};
+use crate::math::Real;
+use rapier3d::data::{Arena, Index};
+use rapier3d::prelude::{ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder};
 
 /// A blob's handle in a [`BlobSet`]: stays valid until the blob is removed, and is never
-/// reused for another blob.
+/// reused for another blob (rapier's generational [`Index`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct BlobHandle {
-    index: u32,
-    generation: u32,
-}
+pub struct BlobHandle(pub(crate) Index);
 
-/// Where a blob is in its life.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Phase {
-    /// A rigid body in flight, keeping its shape (rapier moves it).
-    Flying,
-    /// Control points on the ground (the FRF model moves it).
-    Sliding,
-}
-
-/// Spawns a blob into a rapier scene: its rest mesh, parameters, pose and velocity.
-#[must_use]
-#[derive(Debug, Clone)]
-pub struct FluidBlobBuilder {
-    pub(crate) core: BlobBuilder,
-    pub(crate) rest: Arc<RestShape>,
-    pub(crate) params: FluidParams,
-    pub(crate) pose: Pose,
-    pub(crate) linvel: Vector,
-    pub(crate) angvel: Vector,
-}
-
-impl FluidBlobBuilder {
-    /// A blob of this rest shape, default parameters, at the origin, at rest.
-    pub fn new(rest: Arc<RestShape>) -> Self {
-        Self {
-            core: BlobBuilder::new(rest.clone()),
-            rest,
-            params: FluidParams::default(),
-            pose: Pose::IDENTITY,
-            linvel: Vector::ZERO,
-            angvel: Vector::ZERO,
-        }
+impl BlobHandle {
+    /// The slot index and generation.
+    pub fn into_raw_parts(self) -> (u32, u32) {
+        self.0.into_raw_parts()
     }
 
-    /// The model's parameters (`density` gives the body's mass).
-    pub fn params(mut self, params: FluidParams) -> Self {
-        self.params = params;
-        self
-    }
-
-    /// The rest shape's pose (its base plane's centre and orientation), m.
-    pub fn pose(mut self, pose: Pose) -> Self {
-        self.pose = pose;
-        self
-    }
-
-    /// The rest shape's position (its base plane's centre), m.
-    pub fn translation(mut self, translation: Vector) -> Self {
-        self.pose.translation = translation;
-        self
-    }
-
-    /// The initial linear velocity, m/s.
-    pub fn linvel(mut self, linvel: Vector) -> Self {
-        self.linvel = linvel;
-        self
-    }
-
-    /// The initial angular velocity, rad/s.
-    pub fn angvel(mut self, angvel: Vector) -> Self {
-        self.angvel = angvel;
-        self
-    }
-
-    /// A repulsion kernel instead of the parameters' (see [`BlobBuilder::kernel`]).
-    pub fn kernel(mut self, kernel: Arc<dyn RepulsionKernel>) -> Self {
-        self.core = self.core.kernel(kernel);
-        self
-    }
-
-    /// An adhesion law instead of the paper's.
-    pub fn adhesion_law(mut self, law: Arc<dyn AdhesionLaw>) -> Self {
-        self.core = self.core.adhesion_law(law);
-        self
-    }
-
-    /// A redistribution law instead of the paper's.
-    pub fn redistribution_law(mut self, law: Arc<dyn RedistributionLaw>) -> Self {
-        self.core = self.core.redistribution_law(law);
-        self
+    /// A handle from a slot index and generation.
+    pub fn from_raw_parts(index: u32, generation: u32) -> Self {
+        Self(Index::from_raw_parts(index, generation))
     }
 }
 
-pub(crate) enum State {
-    Flying {
-        body: RigidBodyHandle,
-        collider: ColliderHandle,
-    },
-    Sliding(Box<Blob>),
-}
-
-/// One blob of a [`BlobSet`].
-pub struct FluidBlob {
-    pub(crate) spec: FluidBlobBuilder,
-    pub(crate) state: State,
-    pub(crate) handoff: Option<Handoff>,
-}
-
-/// What a blob brought to the ground when it landed.
+/// Below which height a blob has left the world (it ran off the terrain and fell): it is taken
+/// out of the set and reported by [`super::FluidPipeline::left_world`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Handoff {
-    /// The pipeline's simulated time of the landing, s.
-    pub time: f64,
-    /// The body's velocity as it arrived (before the contact was resolved), m/s.
-    pub velocity: Vector,
-    /// Its angular velocity, rad/s.
-    pub angular_velocity: Vector,
-    /// The control points' total momentum at the hand-off (each carries mass / n), kg m/s:
-    /// the tangential part of the body's motion; the normal part is absorbed.
-    pub point_momentum: Vector,
+pub enum WorldBound {
+    /// This far below the lowest point of the ground colliders' boxes, m (the default: 50 m).
+    /// A scene without ground has no bound.
+    BelowGround(Real),
+    /// At this height, m.
+    Floor(Real),
+    /// No bound: a blob may fall for ever.
+    None,
 }
 
-impl std::fmt::Debug for FluidBlob {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("FluidBlob")
-            .field("phase", &self.phase())
-            .field("points", &self.spec.rest.len())
-            .finish()
+impl Default for WorldBound {
+    fn default() -> Self {
+        WorldBound::BelowGround(50.0)
     }
 }
 
-impl FluidBlob {
-    /// Flying or sliding.
-    pub fn phase(&self) -> Phase {
-        match self.state {
-            State::Flying { .. } => Phase::Flying,
-            State::Sliding(_) => Phase::Sliding,
+impl WorldBound {
+    /// The bound's height given the lowest ground height (m), if it has one.
+    pub(crate) fn floor(self, lowest_ground: Option<Real>) -> Option<Real> {
+        match self {
+            WorldBound::BelowGround(margin) => lowest_ground.map(|y| y - margin.abs()),
+            WorldBound::Floor(y) => Some(y),
+            WorldBound::None => None,
         }
+        .filter(|y| y.is_finite())
     }
-
-    /// The rigid body while it flies.
-    pub fn body(&self) -> Option<RigidBodyHandle> {
-        match self.state {
-            State::Flying { body, .. } => Some(body),
-            State::Sliding(_) => None,
-        }
-    }
-
-    /// The rigid body's collider while it flies.
-    pub fn collider(&self) -> Option<ColliderHandle> {
-        match self.state {
-            State::Flying { collider, .. } => Some(collider),
-            State::Sliding(_) => None,
-        }
-    }
-
-    /// The FRF blob once it slides.
-    pub fn sliding(&self) -> Option<&Blob> {
-        match &self.state {
-            State::Sliding(b) => Some(b),
-            State::Flying { .. } => None,
-        }
-    }
-
-    /// The rest shape.
-    pub fn rest(&self) -> &Arc<RestShape> {
-        &self.spec.rest
-    }
-
-    /// The parameters.
-    pub fn params(&self) -> &FluidParams {
-        &self.spec.params
-    }
-
-    /// The blob's mass, density x rest volume, kg.
-    pub fn mass(&self) -> Real {
-        self.spec.params.density * self.spec.rest.volume()
-    }
-
-    /// What it brought to the ground, once it has landed.
-    pub fn handoff(&self) -> Option<&Handoff> {
-        self.handoff.as_ref()
-    }
-
-    /// The visible surface's vertices, m: the flying body's posed rest mesh, or SV.
-    pub fn surface_vertices(&self, world: &PhysicsWorld) -> Vec<Vector> {
-        match &self.state {
-            State::Sliding(b) => b.surface_vertices().to_vec(),
-            State::Flying { body, .. } => {
-                let pose = world.bodies[*body].position();
-                self.spec
-                    .rest
-                    .surface_vertices()
-                    .iter()
-                    .map(|v| pose.transform_point(*v))
-                    .collect()
-            }
-        }
-    }
-}
-
-struct Slot {
-    generation: u32,
-    blob: Option<FluidBlob>,
 }
 
 /// The blobs of a scene. Iteration is in handle-index order, so stepping is deterministic.
 #[derive(Default)]
 pub struct BlobSet {
-    slots: Vec<Slot>,
-    free: Vec<u32>,
-    len: usize,
+    blobs: Arena<FluidBlob>,
+    /// Where blobs leave the world.
+    pub world_bound: WorldBound,
 }
 
 impl std::fmt::Debug for BlobSet {
@@ -231,6 +72,9 @@ impl std::fmt::Debug for BlobSet {
     }
 }
 
+/// Vertices deeper than this under the ground lift the blob on insertion, m: less is rounding.
+const LIFT_TOLERANCE: Real = 1.0e-4;
+
 impl BlobSet {
     /// An empty set.
     pub fn new() -> Self {
@@ -239,17 +83,32 @@ impl BlobSet {
 
     /// How many blobs.
     pub fn len(&self) -> usize {
-        self.len
+        self.blobs.len()
     }
 
     /// True when there are none.
     pub fn is_empty(&self) -> bool {
-        self.len == 0
+        self.blobs.is_empty()
     }
 
     /// Spawns a blob as a dynamic rigid body in `world`: its collider is the convex hull of the
     /// rest mesh, its mass `density x` rest volume, with continuous collision detection.
-    pub fn insert(&mut self, builder: FluidBlobBuilder, world: &mut PhysicsWorld) -> BlobHandle {
+    ///
+    /// The builder is checked first (its parameters and rest shape as the model will build
+    /// them at landing, its pose and velocities finite): on error nothing is added. A blob
+    /// given inside or under the scene's fixed colliders (a heightfield above it, a box it
+    /// starts in) is raised straight up until no vertex of its rest mesh is below their
+    /// surface, so it lands on it instead of falling through.
+    pub fn insert(
+        &mut self,
+        mut builder: FluidBlobBuilder,
+        world: &mut PhysicsWorld,
+    ) -> Result<BlobHandle, InsertError> {
+        spawn::validate(&builder)?;
+        let lift = spawn::lift_out_of_ground(&builder, world);
+        if lift > LIFT_TOLERANCE {
+            builder.pose.translation.y += lift;
+        }
         let rest = &builder.rest;
         let body = world.insert_body(
             RigidBodyBuilder::dynamic()
@@ -269,39 +128,12 @@ impl BlobSet {
             state: State::Flying { body, collider },
             handoff: None,
         };
-        self.len += 1;
-        match self.free.pop() {
-            Some(index) => {
-                let slot = &mut self.slots[index as usize];
-                slot.blob = Some(blob);
-                BlobHandle {
-                    index,
-                    generation: slot.generation,
-                }
-            }
-            None => {
-                self.slots.push(Slot {
-                    generation: 0,
-                    blob: Some(blob),
-                });
-                BlobHandle {
-                    index: self.slots.len() as u32 - 1,
-                    generation: 0,
-                }
-            }
-        }
+        Ok(BlobHandle(self.blobs.insert(blob)))
     }
 
     /// Removes a blob, and its rigid body if it is flying. Its handle is dead afterwards.
     pub fn remove(&mut self, handle: BlobHandle, world: &mut PhysicsWorld) -> Option<FluidBlob> {
-        let slot = self.slots.get_mut(handle.index as usize)?;
-        if slot.generation != handle.generation {
-            return None;
-        }
-        let blob = slot.blob.take()?;
-        slot.generation = slot.generation.wrapping_add(1);
-        self.free.push(handle.index);
-        self.len -= 1;
+        let blob = self.blobs.remove(handle.0)?;
         if let State::Flying { body, .. } = blob.state {
             world.remove_body_with_colliders(body, true);
         }
@@ -310,43 +142,27 @@ impl BlobSet {
 
     /// The blob of a handle, if it is alive.
     pub fn get(&self, handle: BlobHandle) -> Option<&FluidBlob> {
-        let slot = self.slots.get(handle.index as usize)?;
-        (slot.generation == handle.generation)
-            .then_some(slot.blob.as_ref())
-            .flatten()
+        self.blobs.get(handle.0)
     }
 
-    pub(crate) fn get_mut(&mut self, handle: BlobHandle) -> Option<&mut FluidBlob> {
-        let slot = self.slots.get_mut(handle.index as usize)?;
-        if slot.generation == handle.generation {
-            slot.blob.as_mut()
-        } else {
-            None
-        }
+    /// The blob of a handle, to change, if it is alive.
+    pub fn get_mut(&mut self, handle: BlobHandle) -> Option<&mut FluidBlob> {
+        self.blobs.get_mut(handle.0)
     }
 
     /// True when the handle's blob is alive.
     pub fn contains(&self, handle: BlobHandle) -> bool {
-        self.get(handle).is_some()
+        self.blobs.contains(handle.0)
     }
 
     /// Every blob with its handle, in handle-index order.
     pub fn iter(&self) -> impl Iterator<Item = (BlobHandle, &FluidBlob)> {
-        self.slots.iter().enumerate().filter_map(|(i, s)| {
-            s.blob.as_ref().map(|b| {
-                (
-                    BlobHandle {
-                        index: i as u32,
-                        generation: s.generation,
-                    },
-                    b,
-                )
-            })
-        })
+        self.blobs.iter().map(|(i, b)| (BlobHandle(i), b))
     }
 
-    pub(crate) fn iter_mut(&mut self) -> impl Iterator<Item = &mut FluidBlob> {
-        self.slots.iter_mut().filter_map(|s| s.blob.as_mut())
+    /// Every blob with its handle, to change, in handle-index order.
+    pub fn iter_mut(&mut self) -> impl Iterator<Item = (BlobHandle, &mut FluidBlob)> {
+        self.blobs.iter_mut().map(|(i, b)| (BlobHandle(i), b))
     }
 
     /// True when the collider is a flying blob's.

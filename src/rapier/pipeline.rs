@@ -3,14 +3,17 @@
 //! fluid's forces on props, for the next step). The user calls [`FluidPipeline::step`] instead
 //! of rapier's: the order is the API's, not a convention.
 
-use super::blob_set::{BlobHandle, BlobSet, Handoff, State};
+use super::blob_set::{BlobHandle, BlobSet};
 use super::coupling::{self, PropForces};
+use super::fluid_blob::FluidBlob;
+use super::fluid_blob::{Handoff, State};
+use super::ground_watch::{is_ground, GroundWatch};
 use super::query_surface::{collider_id, collider_of, QuerySurface};
 use crate::math::{Real, Vector};
 use crate::pipeline::FrfPipeline;
 use rapier3d::prelude::{
     Collider, ColliderHandle, EventHandler, InteractionGroups, PhysicsHooks, PhysicsWorld,
-    QueryFilter, QueryFilterFlags, RigidBodyHandle, RigidBodySet,
+    QueryFilter, QueryFilterFlags, RigidBodyHandle,
 };
 
 /// Which colliders are ground that blobs land and slide on. The others (dynamic props) are
@@ -34,6 +37,20 @@ impl Default for GroundFilter {
     }
 }
 
+/// A blob that fell below the set's [`super::WorldBound`] during a step: it was taken out of
+/// the set (its rigid body out of the world), and is handed back here.
+#[derive(Debug)]
+pub struct LeftWorld {
+    /// Its handle, dead now.
+    pub handle: BlobHandle,
+    /// The pipeline's simulated time, s.
+    pub time: f64,
+    /// Where it was: the flying body's centre of mass, or the sliding blob's centroid, m.
+    pub position: Vector,
+    /// The blob itself.
+    pub blob: FluidBlob,
+}
+
 /// Steps a rapier [`PhysicsWorld`] with the blobs of a [`BlobSet`].
 #[derive(Debug)]
 pub struct FluidPipeline {
@@ -47,7 +64,8 @@ pub struct FluidPipeline {
     frf: FrfPipeline,
     time: f64,
     revision: u64,
-    collider_count: usize,
+    watch: GroundWatch,
+    left: Vec<LeftWorld>,
     prop_forces: Vec<PropForces>,
     others: Vec<Vector>,
     others_velocity: Vec<Vector>,
@@ -67,7 +85,8 @@ impl Default for FluidPipeline {
             frf: FrfPipeline::default(),
             time: 0.0,
             revision: 0,
-            collider_count: 0,
+            watch: GroundWatch::default(),
+            left: Vec::new(),
             prop_forces: Vec::new(),
             others: Vec::new(),
             others_velocity: Vec::new(),
@@ -106,8 +125,22 @@ impl FluidPipeline {
         self.last_frf_us
     }
 
-    /// Tells the sliding blobs that a ground collider was moved, reshaped or removed by hand, so
-    /// they sample it again. (Adding or removing colliders is noticed by itself.)
+    /// The blobs that left the world (fell below the set's [`super::WorldBound`]) in the last
+    /// step, in handle order.
+    pub fn left_world(&self) -> &[LeftWorld] {
+        &self.left
+    }
+
+    /// Takes the blobs that left the world in the last step.
+    pub fn take_left_world(&mut self) -> Vec<LeftWorld> {
+        std::mem::take(&mut self.left)
+    }
+
+    /// Tells the sliding blobs that the ground changed in a way the step does not see by
+    /// itself, so they sample it again and sleeping ones wake. Each step notices on its own a
+    /// ground collider added, removed, moved, or given a new shape (`set_shape`) or box, even
+    /// one swapped for another within a frame; only a shape edited in place that keeps its
+    /// box needs this call.
     pub fn ground_changed(&mut self) {
         self.revision += 1;
     }
@@ -147,12 +180,12 @@ impl FluidPipeline {
         self.finish_plans(world, blobs, dt);
         self.time += dt as f64;
         self.prop_forces.clear();
+        self.left.clear();
         self.last_frf_us = 0.0;
         if blobs.is_empty() {
             return;
         }
-        if world.colliders.len() != self.collider_count || self.ground.moving_bodies {
-            self.collider_count = world.colliders.len();
+        if self.watch.update(world, &self.ground) || self.ground.moving_bodies {
             self.revision += 1;
         }
         let mut blob_colliders: Vec<ColliderHandle> =
@@ -165,23 +198,39 @@ impl FluidPipeline {
             self.last_frf_us = start.elapsed().as_secs_f64() * 1e6;
             self.couple(world, blobs, &blob_colliders, impulses, dt);
         }
+        self.bound(world, blobs);
     }
 
-    fn is_ground(&self, bodies: &RigidBodySet, h: ColliderHandle, co: &Collider) -> bool {
-        if co.is_sensor() {
-            return false;
-        }
-        if let Some(g) = self.ground.groups {
-            if !co.collision_groups().test(g) {
-                return false;
+    /// Last: the blobs under the world bound leave the set (see [`super::WorldBound`]).
+    fn bound(&mut self, world: &mut PhysicsWorld, blobs: &mut BlobSet) {
+        let Some(floor) = blobs.world_bound.floor(self.watch.lowest()) else {
+            return;
+        };
+        let below: Vec<(BlobHandle, Vector)> = blobs
+            .iter()
+            .filter_map(|(h, b)| {
+                let (at, top) = match &b.state {
+                    State::Flying { body, collider } => {
+                        let top = world.colliders.get(*collider)?.compute_aabb().maxs.y;
+                        (world.bodies.get(*body)?.center_of_mass(), top)
+                    }
+                    State::Sliding(s) => (s.centroid(), s.bounds().1.y),
+                };
+                // Wholly below it (NaN never counts as fallen).
+                (top < floor).then_some((h, at))
+            })
+            .collect();
+        for (handle, position) in below {
+            if let Some(blob) = blobs.remove(handle, world) {
+                log::info!("frf: blob {handle:?} left the world at {position:?}");
+                self.left.push(LeftWorld {
+                    handle,
+                    time: self.time,
+                    position,
+                    blob,
+                });
             }
         }
-        let _ = h;
-        self.ground.moving_bodies
-            || co
-                .parent()
-                .and_then(|b| bodies.get(b))
-                .is_none_or(|b| b.is_fixed())
     }
 
     /// Stage 2: a flying blob touching the ground hands off to FRF. Its control points go
@@ -210,7 +259,7 @@ impl FluidPipeline {
                     && world
                         .colliders
                         .get(other)
-                        .is_some_and(|co| self.is_ground(&world.bodies, other, co))
+                        .is_some_and(|co| is_ground(&self.ground, &world.bodies, co))
             });
             if touching {
                 landings.push((handle, body));
@@ -317,7 +366,7 @@ impl FluidPipeline {
             })
             .collect();
         let mut impulses = Vec::new();
-        for (k, fb) in blobs.iter_mut().enumerate() {
+        for (k, (_, fb)) in blobs.iter_mut().enumerate() {
             let State::Sliding(blob) = &mut fb.state else {
                 continue;
             };

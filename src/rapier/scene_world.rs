@@ -22,7 +22,7 @@ impl Scene {
     /// let scene = Scene::from_config("Data/config.txt".as_ref()).unwrap();
     /// let (mut world, _ground) = scene.rapier_world();
     /// let mut blobs = BlobSet::new();
-    /// let lava = blobs.insert(scene.thrown_blob(), &mut world);
+    /// let lava = blobs.insert(scene.thrown_blob(), &mut world).unwrap();
     /// let mut fluid = FluidPipeline::new();
     /// fluid.step(&mut world, &mut blobs);
     /// assert_eq!(blobs[lava].phase(), Phase::Flying); // thrown from y = 32 m

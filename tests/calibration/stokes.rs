@@ -51,12 +51,14 @@ fn sink(rho_f: f32, mu: f32, rho_s: f32, r: f32) -> (f32, f32, f32, f32) {
         ..FluidParams::default()
     };
     let mut blobs = BlobSet::new();
-    let pool = blobs.insert(
-        FluidBlobBuilder::new(Arc::new(RestShape::cap(7.0, 2.5, 14, 800).unwrap()))
-            .params(p)
-            .translation(Vector::new(0.0, 0.05, 0.0)),
-        &mut world,
-    );
+    let pool = blobs
+        .insert(
+            FluidBlobBuilder::new(Arc::new(RestShape::cap(7.0, 2.5, 14, 800).unwrap()))
+                .params(p)
+                .translation(Vector::new(0.0, 0.05, 0.0)),
+            &mut world,
+        )
+        .unwrap();
     let mut fluid = FluidPipeline::new();
     for _ in 0..300 {
         fluid.step(&mut world, &mut blobs);

@@ -86,7 +86,7 @@ fn thrown() -> Run {
     // The demo's own world (examples/volcano.rs builds the same), friction and all.
     let (mut world, _ground) = scene.rapier_world();
     let mut blobs = BlobSet::new();
-    let lava = blobs.insert(scene.thrown_blob(), &mut world);
+    let lava = blobs.insert(scene.thrown_blob(), &mut world).unwrap();
     let mut pipeline = FluidPipeline::new();
     let (mut landed, mut before) = (None, None);
     while pipeline.time() < WATCH {

@@ -38,13 +38,15 @@ pub fn spawn(
     at: Vector,
     v: Vector,
 ) -> BlobHandle {
-    blobs.insert(
-        FluidBlobBuilder::new(seed_cap())
-            .params(params)
-            .translation(at)
-            .linvel(v),
-        world,
-    )
+    blobs
+        .insert(
+            FluidBlobBuilder::new(seed_cap())
+                .params(params)
+                .translation(at)
+                .linvel(v),
+            world,
+        )
+        .expect("a valid blob")
 }
 
 /// Steps `n` times.

@@ -118,13 +118,15 @@ fn the_hand_off_keeps_tangential_momentum() {
 fn a_spinning_blob_keeps_its_momentum_at_the_hand_off() {
     let mut world = flat_world();
     let mut blobs = BlobSet::new();
-    let h = blobs.insert(
-        frf::rapier::FluidBlobBuilder::new(seed_cap())
-            .translation(Vector::new(0.0, 4.0, 0.0))
-            .linvel(Vector::new(3.0, 0.0, 0.0))
-            .angvel(Vector::new(0.0, 2.0, 0.0)),
-        &mut world,
-    );
+    let h = blobs
+        .insert(
+            frf::rapier::FluidBlobBuilder::new(seed_cap())
+                .translation(Vector::new(0.0, 4.0, 0.0))
+                .linvel(Vector::new(3.0, 0.0, 0.0))
+                .angvel(Vector::new(0.0, 2.0, 0.0)),
+            &mut world,
+        )
+        .unwrap();
     let mut fluid = FluidPipeline::new();
     for _ in 0..120 {
         fluid.step(&mut world, &mut blobs);

@@ -84,12 +84,14 @@ fn pool_and_ball(ball_density: f32, seconds: f32) -> (f32, f32, frf::rapier::Pro
         viscosity: GLUE_VISCOSITY,
         ..FluidParams::default()
     };
-    blobs.insert(
-        frf::rapier::FluidBlobBuilder::new(rest)
-            .params(p)
-            .translation(Vector::new(0.0, 0.01, 0.0)),
-        &mut world,
-    );
+    blobs
+        .insert(
+            frf::rapier::FluidBlobBuilder::new(rest)
+                .params(p)
+                .translation(Vector::new(0.0, 0.01, 0.0)),
+            &mut world,
+        )
+        .unwrap();
     let mut fluid = FluidPipeline::new();
     run(&mut fluid, &mut world, &mut blobs, 30);
     let ball =

@@ -42,10 +42,12 @@ fn a_run_stops_after_the_given_simulated_seconds() {
     );
     let mut blobs = BlobSet::new();
     let rest = Arc::new(frf::RestShape::cap(1.0, 0.5, 5, 80).unwrap());
-    blobs.insert(
-        FluidBlobBuilder::new(rest).translation(Vector::new(0.0, 2.0, 0.0)),
-        &mut world,
-    );
+    blobs
+        .insert(
+            FluidBlobBuilder::new(rest).translation(Vector::new(0.0, 2.0, 0.0)),
+            &mut world,
+        )
+        .unwrap();
     let mut sim = RapierSim::new(world, blobs);
     let mut args = parse(&[
         "--headless",

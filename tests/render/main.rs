@@ -294,7 +294,7 @@ fn a_flying_blob_is_drawn() {
     let scene = Scene::from_config(&config).expect("Data/config.txt loads");
     let (mut world, _ground) = scene.rapier_world();
     let mut blobs = BlobSet::new();
-    let lava = blobs.insert(scene.thrown_blob(), &mut world);
+    let lava = blobs.insert(scene.thrown_blob(), &mut world).unwrap();
     let mut fluid = FluidPipeline::new();
     for _ in 0..30 {
         fluid.step(&mut world, &mut blobs);
