@@ -64,6 +64,7 @@ pub struct FluidPipeline {
     frf: FrfPipeline,
     time: f64,
     revision: u64,
+    collider_count: usize,
     watch: GroundWatch,
     left: Vec<LeftWorld>,
     prop_forces: Vec<PropForces>,
@@ -85,6 +86,7 @@ impl Default for FluidPipeline {
             frf: FrfPipeline::default(),
             time: 0.0,
             revision: 0,
+            collider_count: 0,
             watch: GroundWatch::default(),
             left: Vec::new(),
             prop_forces: Vec::new(),
@@ -185,7 +187,11 @@ impl FluidPipeline {
         if blobs.is_empty() {
             return;
         }
-        if self.watch.update(world, &self.ground) || self.ground.moving_bodies {
+        // A collider added or removed anywhere (a landed blob's body, a prop) also makes the
+        // blobs sample again: what a swap keeping the count hides, the watch sees.
+        let recount = world.colliders.len() != self.collider_count;
+        self.collider_count = world.colliders.len();
+        if self.watch.update(world, &self.ground) || recount || self.ground.moving_bodies {
             self.revision += 1;
         }
         let mut blob_colliders: Vec<ColliderHandle> =
