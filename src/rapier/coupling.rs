@@ -147,14 +147,34 @@ fn barycentric(x: Real, z: Real, p: Vector, q: Vector, r: Vector) -> Option<[Rea
     (u >= -1e-6 && v >= -1e-6 && w >= -1e-6).then_some([w, u, v])
 }
 
-/// One immersion's Stokes drag on a prop: the linear rate `6 pi mu R` (kg/s) and the spin
-/// decay rate numerator `8 pi mu R^3 / (2/5 R^2) = 20 pi mu R` (kg/s; over the prop's mass it is
-/// the spin's decay rate for a solid sphere's inertia), with R the radius of the sphere of the
+/// One immersion's drag on a prop: the linear rate `6 pi mu R f(Re)` (kg/s) and the spin decay
+/// rate numerator `8 pi mu R^3 / (2/5 R^2) = 20 pi mu R` (kg/s; over the prop's mass it is the
+/// spin's decay rate for a solid sphere's inertia), with R the radius of the sphere of the
 /// displaced volume.
-pub(crate) fn stokes_rates(imm: &Immersion, viscosity: Real) -> (Real, Real) {
+///
+/// `f(Re) = 1 + 0.15 Re^0.687` is the Schiller-Naumann correction to Stokes' law (drag
+/// coefficient `C_d = 24 / Re (1 + 0.15 Re^0.687)`), valid from creeping flow to a Reynolds
+/// number `Re = 2 R density |v - u| / mu` of about 800; Stokes' law alone (`f = 1`) is 1.7
+/// times too weak at Re = 15. `relative_speed` is the prop's speed through the fluid at the
+/// step's start, m/s (the rate is held over the step).
+pub(crate) fn drag_rates(
+    imm: &Immersion,
+    viscosity: Real,
+    density: Real,
+    relative_speed: Real,
+) -> (Real, Real) {
     let pi = std::f32::consts::PI;
     let r = (3.0 * imm.volume / (4.0 * pi)).cbrt();
-    (6.0 * pi * viscosity * r, 20.0 * pi * viscosity * r)
+    let reynolds = 2.0 * r * density.max(0.0) * relative_speed / viscosity;
+    let correction = if reynolds.is_finite() && reynolds > 0.0 {
+        1.0 + 0.15 * reynolds.powf(0.687)
+    } else {
+        1.0
+    };
+    (
+        6.0 * pi * viscosity * r * correction,
+        20.0 * pi * viscosity * r,
+    )
 }
 
 /// A prop's share of one blob's drag: what the fluid gets back once the step has moved it.

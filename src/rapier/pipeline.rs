@@ -541,7 +541,9 @@ impl FluidPipeline {
                 let buoyancy = -gravity * (density * imm.volume);
                 // It acts at the centre of the displaced fluid, so it rights a prop.
                 let torque = (imm.centre - rb.center_of_mass()).cross(buoyancy);
-                let (rate, spin_rate) = coupling::stokes_rates(&imm, viscosity.max(0.0));
+                let relative = (rb.linvel() - imm.fluid_velocity).length();
+                let (rate, spin_rate) =
+                    coupling::drag_rates(&imm, viscosity.max(0.0), density, relative);
                 let id = |b: RigidBodyHandle| {
                     let (i, g) = b.into_raw_parts();
                     (u64::from(g) << 32) | u64::from(i)

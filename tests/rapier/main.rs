@@ -1,6 +1,8 @@
 //! Blobs in rapier scenes: flight, hand-off, sliding, props, many blobs, and scene edits.
 
 mod common;
+mod drag;
+mod energy;
 mod faults;
 mod flight;
 mod focus;
