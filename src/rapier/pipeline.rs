@@ -37,6 +37,64 @@ impl Default for GroundFilter {
     }
 }
 
+/// A flying blob's motion before rapier's step.
+struct Arrival {
+    blob: BlobHandle,
+    linvel: Vector,
+    angvel: Vector,
+    /// Its centre of mass, m.
+    centre: Vector,
+}
+
+impl Arrival {
+    /// The velocity it hits the ground with, its centre now at `centre`: what it had plus
+    /// gravity over the part of the step it really fell, `v + g tau`, with `tau` (at most the
+    /// step) the time free fall takes over the drop its centre made, so the speed is never
+    /// more than free fall allows (the contact solver's answer is not the arrival). With a
+    /// long step the contact stops the body short of where gravity alone takes it: a 1 s step
+    /// at a 0.3 m fall hands off 2.4 m/s, not the step's whole 9.8.
+    fn impact_velocity(&self, gravity: Vector, dt: Real, centre: Vector) -> Vector {
+        let g = gravity.length();
+        if !(g > 0.0) {
+            return self.linvel;
+        }
+        let down = gravity / g;
+        let (falling, drop) = (self.linvel.dot(down), (centre - self.centre).dot(down));
+        // g tau^2 / 2 + falling tau = drop.
+        let disc = falling * falling + 2.0 * g * drop;
+        let tau = if disc > 0.0 {
+            ((disc.sqrt() - falling) / g).clamp(0.0, dt)
+        } else {
+            0.0
+        };
+        self.linvel + gravity * tau
+    }
+}
+
+impl Arrival {
+    /// After rapier's step: a body the step stopped short (continuous collision detection
+    /// puts it at the time of impact but leaves it the whole step's velocity) keeps only the
+    /// downward speed its real drop gives ([`Arrival::impact_velocity`]). Free flight, where
+    /// the drop is the whole step's, is left as rapier made it.
+    fn clamp_fall(&self, world: &mut PhysicsWorld, blobs: &BlobSet, dt: Real) {
+        let gravity = world.gravity;
+        let Some(rb) = blobs
+            .get(self.blob)
+            .and_then(|b| b.body())
+            .and_then(|h| world.bodies.get_mut(h))
+        else {
+            return;
+        };
+        let down = gravity.normalize_or_zero();
+        let v = rb.linvel();
+        let excess = (v - self.impact_velocity(gravity, dt, rb.center_of_mass())).dot(down);
+        // Less is rounding in the drop's arithmetic.
+        if excess > 1e-4 * (1.0 + gravity.length() * dt) {
+            rb.set_linvel(v - down * excess, true);
+        }
+    }
+}
+
 /// A blob that fell below the set's [`super::WorldBound`] during a step: it was taken out of
 /// the set (its rigid body out of the world), and is handed back here.
 #[derive(Debug)]
@@ -162,14 +220,23 @@ impl FluidPipeline {
     ) {
         // The flying bodies' motion before rapier resolves any impact: the hand-off takes the
         // velocity the body arrives with, not the one the contact solver leaves it.
-        let arriving: Vec<(BlobHandle, Vector, Vector)> = blobs
+        let arriving: Vec<Arrival> = blobs
             .iter()
             .filter_map(|(h, b)| {
                 let rb = world.bodies.get(b.body()?)?;
-                Some((h, rb.linvel(), rb.angvel()))
+                Some(Arrival {
+                    blob: h,
+                    linvel: rb.linvel(),
+                    angvel: rb.angvel(),
+                    centre: rb.center_of_mass(),
+                })
             })
             .collect();
         world.step_with_events(hooks, events);
+        let dt = world.integration_parameters.dt;
+        for a in &arriving {
+            a.clamp_fall(world, blobs, dt);
+        }
         // Take back last step's buoyancy forces (rapier keeps forces until reset); the coupling
         // stage adds this step's.
         for (body, f, t) in self.applied.drain(..) {
@@ -178,7 +245,6 @@ impl FluidPipeline {
                 rb.add_torque(-t, false);
             }
         }
-        let dt = world.integration_parameters.dt;
         self.finish_plans(world, blobs, dt);
         self.time += dt as f64;
         self.prop_forces.clear();
@@ -247,7 +313,7 @@ impl FluidPipeline {
         world: &mut PhysicsWorld,
         blobs: &mut BlobSet,
         blob_colliders: &[ColliderHandle],
-        arriving: &[(BlobHandle, Vector, Vector)],
+        arriving: &[Arrival],
     ) {
         let mut landings = Vec::new();
         for (handle, b) in blobs.iter() {
@@ -276,8 +342,13 @@ impl FluidPipeline {
             let (pose, com) = (*rb.position(), rb.center_of_mass());
             let (linvel, angvel) = arriving
                 .iter()
-                .find(|a| a.0 == handle)
-                .map(|a| (a.1 + world.gravity * world.integration_parameters.dt, a.2))
+                .find(|a| a.blob == handle)
+                .map(|a| {
+                    (
+                        a.impact_velocity(world.gravity, world.integration_parameters.dt, com),
+                        a.angvel,
+                    )
+                })
                 .unwrap_or((rb.linvel(), rb.angvel()));
             let built = {
                 let not_blob = |h: ColliderHandle, _: &Collider| !is_blob(blob_colliders, h);

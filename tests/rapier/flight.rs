@@ -65,7 +65,8 @@ fn the_flying_body_has_the_blobs_mass() {
 
 /// At impact on a 25-degree slope, the control points carry the tangential part of the body's
 /// arriving momentum and lose the normal part (the paper ignores elastic response). The
-/// arriving velocity is computed here from the ballistic flight, independently of the crate;
+/// arriving velocity is checked here against the ballistic flight, independently of the crate
+/// (the impact comes within the last steps: at most three steps' gravity short of its end);
 /// each point carries mass / n, so for a body that does not spin the points' momentum equals the
 /// body's tangential momentum up to float rounding (0.5 % allowed). Once on the ground, the
 /// rigid body is gone from rapier's world.
@@ -87,14 +88,22 @@ fn the_hand_off_keeps_tangential_momentum() {
     let b = &blobs[h];
     let handoff = *b.handoff().expect("landed");
     let t = handoff.time as f32;
+    // The ballistic velocity at the landing step's end. The arrival is the velocity at the
+    // contact, from the body's real drop: within the last three steps (the one rapier's
+    // contact or CCD stopped it in, the one the contact was found in, the landing), so it has
+    // the horizontal part exactly and at most three steps' gravity less downwards.
     let arriving = v0 + Vector::new(0.0, -G * t, 0.0);
+    let (v, dt) = (handoff.velocity, 1.0 / 60.0);
     assert!(
-        (handoff.velocity - arriving).length() < 1e-3,
-        "{:?}",
-        handoff.velocity
+        (v.x - arriving.x).abs() < 1e-4 && (v.z - arriving.z).abs() < 1e-4,
+        "{v:?}"
+    );
+    assert!(
+        v.y >= arriving.y - 1e-4 && v.y <= arriving.y + 3.0 * G * dt,
+        "{v:?} vs {arriving:?}"
     );
     let n = Vector::new(angle.sin(), angle.cos(), 0.0);
-    let tangential = (arriving - n * arriving.dot(n)) * b.mass();
+    let tangential = (v - n * v.dot(n)) * b.mass();
     let err = (handoff.point_momentum - tangential).length() / tangential.length();
     assert!(
         err < 0.005,
@@ -148,4 +157,43 @@ fn a_spinning_blob_keeps_its_momentum_at_the_hand_off() {
         .map(|(p, v)| (*p - c).cross(*v).y)
         .sum();
     assert!(swirl > 0.0, "the spin about +y carried over: {swirl}");
+}
+
+/// A 1 s step at impact: a blob falling 0.3 m arrived at 15 m/s (the hand-off took the step's
+/// whole gravity though the contact stopped the fall short). Energy bounds every speed: at
+/// 1/30, 1/60, 1/240 s and a 1 s step, from the drop to 3 s later, neither the body nor any
+/// control point (nor the hand-off) moves faster than free fall from the blob's top at release
+/// (0.8 m above the ground: 3.96 m/s).
+#[test]
+fn a_long_step_at_impact_gives_no_speed_from_nowhere() {
+    let v_max = (2.0 * G * 0.8f32).sqrt();
+    for dt in [1.0 / 30.0, 1.0 / 60.0, 1.0 / 240.0, 1.0] {
+        let mut world = flat_world();
+        world.integration_parameters.dt = dt;
+        let mut blobs = BlobSet::new();
+        let h = spawn(
+            &mut blobs,
+            &mut world,
+            frf::FluidParams::default(),
+            Vector::new(0.0, 0.3, 0.0),
+            Vector::ZERO,
+        );
+        let mut fluid = FluidPipeline::new();
+        let mut fastest: f32 = 0.0;
+        for _ in 0..((3.0 / dt) as usize).max(4) {
+            fluid.step(&mut world, &mut blobs);
+            assert_finite(&blobs, &world);
+            let b = &blobs[h];
+            let speed = match (b.body(), b.sliding()) {
+                (Some(body), _) => world.bodies[body].linvel().length(),
+                (_, Some(s)) => s.max_speed(),
+                _ => unreachable!(),
+            };
+            let handed = b.handoff().map_or(0.0, |o| o.velocity.length());
+            fastest = fastest.max(speed).max(handed);
+        }
+        eprintln!("flight: dt {dt:.4} s: fastest {fastest:.3} m/s (free fall {v_max:.3})");
+        assert_eq!(blobs[h].phase(), Phase::Sliding, "dt {dt}: landed");
+        assert!(fastest <= v_max, "dt {dt}: {fastest} m/s > {v_max} m/s");
+    }
 }
