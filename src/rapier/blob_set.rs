@@ -5,6 +5,7 @@ use super::builder::FluidBlobBuilder;
 use super::fluid_blob::{FluidBlob, State};
 use super::spawn::{self, InsertError};
 use crate::math::Real;
+use crate::Vector;
 use rapier3d::data::{Arena, Index};
 use rapier3d::prelude::{ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder};
 
@@ -54,6 +55,20 @@ impl WorldBound {
         }
         .filter(|y| y.is_finite())
     }
+}
+
+/// A blob that fell below the set's [`super::WorldBound`] during a step: it was taken out of
+/// the set (its rigid body out of the world), and is handed back here.
+#[derive(Debug)]
+pub struct LeftWorld {
+    /// Its handle, dead now.
+    pub handle: BlobHandle,
+    /// The pipeline's simulated time, s.
+    pub time: f64,
+    /// Where it was: the flying body's centre of mass, or the sliding blob's centroid, m.
+    pub position: Vector,
+    /// The blob itself.
+    pub blob: FluidBlob,
 }
 
 /// The blobs of a scene. Iteration is in handle-index order, so stepping is deterministic.

@@ -1,6 +1,12 @@
 //! Props in the fluid (the paper's §15: pressure, Archimedes): a prop inside a blob feels the
 //! weight of the fluid it displaces, upwards, and a viscous drag towards the fluid's motion;
 //! the fluid feels the drag back.
+//!
+//! The drag is that of the sphere of the displaced volume (radius R) moving at `v - u`
+//! through fluid moving at `u`: `F = -6 pi mu R (v - u) (1 + 0.15 Re^0.687)`, Stokes' law with
+//! the Schiller-Naumann correction (`C_d = 24 / Re (1 + 0.15 Re^0.687)`), `Re = 2 R rho |v - u|
+//! / mu`. It holds from creeping flow (Re << 1, Stokes) to Re of a few hundred; a prop's
+//! terminal speed follows it within 10 % at Re = 0.1, 10 and 100 (tests/rapier/drag.rs).
 
 use super::blob_set::BlobHandle;
 use crate::blob::Blob;
@@ -18,7 +24,8 @@ pub struct PropForces {
     pub displaced_volume: Real,
     /// Buoyancy, `-density g V`, N.
     pub buoyancy: Vector,
-    /// Viscous drag (mean over the step), N.
+    /// Viscous drag (mean over the step), N: Stokes' law with the Schiller-Naumann correction
+    /// for the prop's Reynolds number (see [`crate::rapier`]).
     pub drag: Vector,
     /// Momentum the flow gave it by running into it, N s.
     pub push: Vector,

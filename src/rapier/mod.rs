@@ -2,6 +2,17 @@
 //! bodies, hand off to the FRF model at their first contact with the ground, slide on any
 //! collider the ground filter lets through, and push, float and drag the scene's props.
 //!
+//! - [`BlobSet::insert`] checks a blob before adding it ([`InsertError`] names the parameter)
+//!   and puts one given inside or under the ground on its surface.
+//! - A change of the ground (a collider added, removed, moved or swapped) is seen every step
+//!   and wakes the sleeping blobs on it.
+//! - A blob that falls below the set's [`WorldBound`] (50 m under the lowest ground by
+//!   default) leaves the set and is reported by [`FluidPipeline::left_world`].
+//! - Props in the fluid feel buoyancy and a drag by Stokes' law with the Schiller-Naumann
+//!   correction, `F = -6 pi mu R (v - u) (1 + 0.15 Re^0.687)` (R the radius of the sphere of
+//!   the displaced volume, `Re = 2 R rho |v - u| / mu`), valid from creeping flow to Re of a
+//!   few hundred; the fluid gets the drag back.
+//!
 //! ```
 //! use rapier3d::prelude::*;
 //! use frf::rapier::{BlobSet, FluidBlobBuilder, FluidPipeline, Phase};
@@ -20,6 +31,7 @@
 //! # Ok::<(), frf::rapier::InsertError>(())
 //! ```
 
+mod arrival;
 mod blob_set;
 mod builder;
 mod coupling;
@@ -30,11 +42,11 @@ mod query_surface;
 mod scene_world;
 mod spawn;
 
-pub use blob_set::{BlobHandle, BlobSet, WorldBound};
+pub use blob_set::{BlobHandle, BlobSet, LeftWorld, WorldBound};
 pub use builder::FluidBlobBuilder;
 pub use coupling::PropForces;
 pub use fluid_blob::{FluidBlob, Handoff, Phase};
-pub use pipeline::{FluidPipeline, GroundFilter, LeftWorld};
+pub use pipeline::{FluidPipeline, GroundFilter};
 pub use query_surface::QuerySurface;
 pub use scene_world::SCENE_GROUND_FRICTION;
 pub use spawn::InsertError;

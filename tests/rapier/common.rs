@@ -76,3 +76,31 @@ pub fn assert_finite(blobs: &BlobSet, world: &PhysicsWorld) {
         assert!(rb.translation().is_finite() && rb.linvel().is_finite());
     }
 }
+
+/// The glue of the pool scenes: density, kg/m^3, and viscosity, Pa s.
+pub const GLUE_DENSITY: f32 = 1200.0;
+pub const GLUE_VISCOSITY: f32 = 2000.0;
+
+/// A glue pool (2 m radius, 0.8 m deep, 400 points; no repulsion: it keeps its shape) on the
+/// ground, settled for half a second.
+pub fn glue_pool(world: &mut PhysicsWorld, viscosity: f32) -> BlobSet {
+    let mut blobs = BlobSet::new();
+    let rest = Arc::new(frf::RestShape::cap(2.0, 0.8, 10, 400).unwrap());
+    let p = FluidParams {
+        max_repulsion: 0.0,
+        density: GLUE_DENSITY,
+        viscosity,
+        ..FluidParams::default()
+    };
+    blobs
+        .insert(
+            FluidBlobBuilder::new(rest)
+                .params(p)
+                .translation(Vector::new(0.0, 0.01, 0.0)),
+            world,
+        )
+        .unwrap();
+    let mut fluid = FluidPipeline::new();
+    run(&mut fluid, world, &mut blobs, 30);
+    blobs
+}

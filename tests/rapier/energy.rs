@@ -2,36 +2,8 @@
 //! gains mechanical energy; a ball that sinks to the floor of a pool stays there.
 
 use crate::common::*;
-use frf::rapier::{BlobSet, FluidBlobBuilder, FluidPipeline};
-use frf::FluidParams;
+use frf::rapier::{BlobSet, FluidPipeline};
 use rapier3d::prelude::*;
-use std::sync::Arc;
-
-const GLUE_DENSITY: f32 = 1200.0;
-const GLUE_VISCOSITY: f32 = 2000.0;
-
-/// A glue pool (no repulsion: it keeps its shape) on flat ground, settled for half a second.
-pub fn glue_pool(world: &mut PhysicsWorld, viscosity: f32) -> BlobSet {
-    let mut blobs = BlobSet::new();
-    let rest = Arc::new(frf::RestShape::cap(2.0, 0.8, 10, 400).unwrap());
-    let p = FluidParams {
-        max_repulsion: 0.0,
-        density: GLUE_DENSITY,
-        viscosity,
-        ..FluidParams::default()
-    };
-    blobs
-        .insert(
-            FluidBlobBuilder::new(rest)
-                .params(p)
-                .translation(Vector::new(0.0, 0.01, 0.0)),
-            world,
-        )
-        .unwrap();
-    let mut fluid = FluidPipeline::new();
-    run(&mut fluid, world, &mut blobs, 30);
-    blobs
-}
 
 /// The fluid's mechanical energy: its points' kinetic energy by the mass each stands for, and
 /// its potential energy at its centroid (y = 0 the datum), J.

@@ -169,3 +169,54 @@ fn dense_sinks_and_light_floats() {
         "it sank at {sink} m/s, Stokes says {stokes}"
     );
 }
+
+/// A light ball (300 kg/m^3, R = 0.15 m) let go on the glue pool floats at its Archimedes
+/// draft: the depth `d` of its bottom under the surface where the cap it sinks, of volume
+/// `pi d^2 (3R - d) / 3`, weighs as much as the ball (a quarter of the ball's volume here,
+/// d = 0.098 m), within 15 %, after 30 s (7 s settling time constant). The surface is the
+/// pool's SV around the ball (its mean height within 0.5 m): the FRF pool is not displaced by
+/// the ball, so it keeps its height there.
+#[test]
+fn a_light_ball_floats_at_its_archimedes_draft() {
+    let (r, density) = (BALL_R, 300.0);
+    let mut world = flat_world();
+    let mut blobs = glue_pool(&mut world, GLUE_VISCOSITY);
+    let (x, z) = (0.1, 0.05);
+    let ball = world.insert_body(RigidBodyBuilder::dynamic().translation(Vector::new(x, 1.0, z)));
+    world.insert_collider(ColliderBuilder::ball(r).density(density), Some(ball));
+    let mut fluid = FluidPipeline::new();
+    run(&mut fluid, &mut world, &mut blobs, 60 * 30);
+    let (_, pool) = blobs.iter().next().unwrap();
+    let near: Vec<f32> = pool
+        .sliding()
+        .unwrap()
+        .surface_vertices()
+        .iter()
+        .filter(|v| (v.x - x).hypot(v.z - z) < 0.5)
+        .map(|v| v.y)
+        .collect();
+    assert!(
+        near.len() > 5,
+        "{} surface vertices near the ball",
+        near.len()
+    );
+    let surface = near.iter().sum::<f32>() / near.len() as f32;
+    let draft = surface - (world.bodies[ball].translation().y - r);
+    // The cap's volume rises with d on [0, 2R]: bisection.
+    let wanted = density / GLUE_DENSITY * 4.0 / 3.0 * r.powi(3);
+    let (mut lo, mut hi) = (0.0f32, 2.0 * r);
+    for _ in 0..60 {
+        let d = 0.5 * (lo + hi);
+        if d * d * (3.0 * r - d) / 3.0 < wanted {
+            lo = d;
+        } else {
+            hi = d;
+        }
+    }
+    let archimedes = 0.5 * (lo + hi);
+    eprintln!("props: draft {draft:.4} m, Archimedes {archimedes:.4} m, surface {surface:.3} m");
+    assert!(
+        (draft / archimedes - 1.0).abs() < 0.15,
+        "draft {draft} m vs Archimedes {archimedes} m"
+    );
+}
