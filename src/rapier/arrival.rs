@@ -24,7 +24,7 @@ impl Arrival {
     /// at a 0.3 m fall hands off 2.4 m/s, not the step's whole 9.8.
     pub fn impact_velocity(&self, gravity: Vector, dt: Real, centre: Vector) -> Vector {
         let g = gravity.length();
-        if !(g > 0.0) {
+        if !g.is_finite() || g <= 0.0 {
             return self.linvel;
         }
         let down = gravity / g;
