@@ -51,6 +51,10 @@ fn a_ball_sinking_to_the_pool_floor_stays_on_it_and_gains_no_energy() {
     let mut world = flat_world();
     let blobs = glue_pool(&mut world, GLUE_VISCOSITY);
     sink_to_the_floor("the paper's pool", world, blobs, 0.15, 8.0);
+    // A runnier glue (88 Pa s): the ball sinks at Re ~ 10 and arrives at about 1.5 m/s.
+    let mut world = flat_world();
+    let blobs = glue_pool(&mut world, 88.0);
+    sink_to_the_floor("a runny pool", world, blobs, 0.15, 4.0);
 }
 
 /// A steel ball of radius `r` let go wholly under the pool's surface, followed for `seconds`.
