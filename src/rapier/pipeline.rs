@@ -3,14 +3,17 @@
 //! fluid's forces on props, for the next step). The user calls [`FluidPipeline::step`] instead
 //! of rapier's: the order is the API's, not a convention.
 
-use super::blob_set::{BlobHandle, BlobSet, Handoff, State};
+use super::arrival::Arrival;
+use super::blob_set::{BlobHandle, BlobSet, LeftWorld};
 use super::coupling::{self, PropForces};
+use super::fluid_blob::{Handoff, State};
+use super::ground_watch::{is_ground, GroundWatch};
 use super::query_surface::{collider_id, collider_of, QuerySurface};
 use crate::math::{Real, Vector};
 use crate::pipeline::FrfPipeline;
 use rapier3d::prelude::{
     Collider, ColliderHandle, EventHandler, InteractionGroups, PhysicsHooks, PhysicsWorld,
-    QueryFilter, QueryFilterFlags, RigidBodyHandle, RigidBodySet,
+    QueryFilter, QueryFilterFlags, RigidBodyHandle,
 };
 
 /// Which colliders are ground that blobs land and slide on. The others (dynamic props) are
@@ -48,6 +51,8 @@ pub struct FluidPipeline {
     time: f64,
     revision: u64,
     collider_count: usize,
+    watch: GroundWatch,
+    left: Vec<LeftWorld>,
     prop_forces: Vec<PropForces>,
     others: Vec<Vector>,
     others_velocity: Vec<Vector>,
@@ -68,6 +73,8 @@ impl Default for FluidPipeline {
             time: 0.0,
             revision: 0,
             collider_count: 0,
+            watch: GroundWatch::default(),
+            left: Vec::new(),
             prop_forces: Vec::new(),
             others: Vec::new(),
             others_velocity: Vec::new(),
@@ -106,8 +113,22 @@ impl FluidPipeline {
         self.last_frf_us
     }
 
-    /// Tells the sliding blobs that a ground collider was moved, reshaped or removed by hand, so
-    /// they sample it again. (Adding or removing colliders is noticed by itself.)
+    /// The blobs that left the world (fell below the set's [`super::WorldBound`]) in the last
+    /// step, in handle order.
+    pub fn left_world(&self) -> &[LeftWorld] {
+        &self.left
+    }
+
+    /// Takes the blobs that left the world in the last step.
+    pub fn take_left_world(&mut self) -> Vec<LeftWorld> {
+        std::mem::take(&mut self.left)
+    }
+
+    /// Tells the sliding blobs that the ground changed in a way the step does not see by
+    /// itself, so they sample it again and sleeping ones wake. Each step notices on its own a
+    /// ground collider added, removed, moved, or given a new shape (`set_shape`) or box, even
+    /// one swapped for another within a frame; only a shape edited in place that keeps its
+    /// box needs this call.
     pub fn ground_changed(&mut self) {
         self.revision += 1;
     }
@@ -127,14 +148,23 @@ impl FluidPipeline {
     ) {
         // The flying bodies' motion before rapier resolves any impact: the hand-off takes the
         // velocity the body arrives with, not the one the contact solver leaves it.
-        let arriving: Vec<(BlobHandle, Vector, Vector)> = blobs
+        let arriving: Vec<Arrival> = blobs
             .iter()
             .filter_map(|(h, b)| {
                 let rb = world.bodies.get(b.body()?)?;
-                Some((h, rb.linvel(), rb.angvel()))
+                Some(Arrival {
+                    blob: h,
+                    linvel: rb.linvel(),
+                    angvel: rb.angvel(),
+                    centre: rb.center_of_mass(),
+                })
             })
             .collect();
         world.step_with_events(hooks, events);
+        let dt = world.integration_parameters.dt;
+        for a in &arriving {
+            a.clamp_fall(world, blobs, dt);
+        }
         // Take back last step's buoyancy forces (rapier keeps forces until reset); the coupling
         // stage adds this step's.
         for (body, f, t) in self.applied.drain(..) {
@@ -143,16 +173,19 @@ impl FluidPipeline {
                 rb.add_torque(-t, false);
             }
         }
-        let dt = world.integration_parameters.dt;
         self.finish_plans(world, blobs, dt);
         self.time += dt as f64;
         self.prop_forces.clear();
+        self.left.clear();
         self.last_frf_us = 0.0;
         if blobs.is_empty() {
             return;
         }
-        if world.colliders.len() != self.collider_count || self.ground.moving_bodies {
-            self.collider_count = world.colliders.len();
+        // A collider added or removed anywhere (a landed blob's body, a prop) also makes the
+        // blobs sample again: what a swap keeping the count hides, the watch sees.
+        let recount = world.colliders.len() != self.collider_count;
+        self.collider_count = world.colliders.len();
+        if self.watch.update(world, &self.ground) || recount || self.ground.moving_bodies {
             self.revision += 1;
         }
         let mut blob_colliders: Vec<ColliderHandle> =
@@ -165,23 +198,39 @@ impl FluidPipeline {
             self.last_frf_us = start.elapsed().as_secs_f64() * 1e6;
             self.couple(world, blobs, &blob_colliders, impulses, dt);
         }
+        self.bound(world, blobs);
     }
 
-    fn is_ground(&self, bodies: &RigidBodySet, h: ColliderHandle, co: &Collider) -> bool {
-        if co.is_sensor() {
-            return false;
-        }
-        if let Some(g) = self.ground.groups {
-            if !co.collision_groups().test(g) {
-                return false;
+    /// Last: the blobs under the world bound leave the set (see [`super::WorldBound`]).
+    fn bound(&mut self, world: &mut PhysicsWorld, blobs: &mut BlobSet) {
+        let Some(floor) = blobs.world_bound.floor(self.watch.lowest()) else {
+            return;
+        };
+        let below: Vec<(BlobHandle, Vector)> = blobs
+            .iter()
+            .filter_map(|(h, b)| {
+                let (at, top) = match &b.state {
+                    State::Flying { body, collider } => {
+                        let top = world.colliders.get(*collider)?.compute_aabb().maxs.y;
+                        (world.bodies.get(*body)?.center_of_mass(), top)
+                    }
+                    State::Sliding(s) => (s.centroid(), s.bounds().1.y),
+                };
+                // Wholly below it (NaN never counts as fallen).
+                (top < floor).then_some((h, at))
+            })
+            .collect();
+        for (handle, position) in below {
+            if let Some(blob) = blobs.remove(handle, world) {
+                log::info!("frf: blob {handle:?} left the world at {position:?}");
+                self.left.push(LeftWorld {
+                    handle,
+                    time: self.time,
+                    position,
+                    blob,
+                });
             }
         }
-        let _ = h;
-        self.ground.moving_bodies
-            || co
-                .parent()
-                .and_then(|b| bodies.get(b))
-                .is_none_or(|b| b.is_fixed())
     }
 
     /// Stage 2: a flying blob touching the ground hands off to FRF. Its control points go
@@ -192,7 +241,7 @@ impl FluidPipeline {
         world: &mut PhysicsWorld,
         blobs: &mut BlobSet,
         blob_colliders: &[ColliderHandle],
-        arriving: &[(BlobHandle, Vector, Vector)],
+        arriving: &[Arrival],
     ) {
         let mut landings = Vec::new();
         for (handle, b) in blobs.iter() {
@@ -210,7 +259,7 @@ impl FluidPipeline {
                     && world
                         .colliders
                         .get(other)
-                        .is_some_and(|co| self.is_ground(&world.bodies, other, co))
+                        .is_some_and(|co| is_ground(&self.ground, &world.bodies, co))
             });
             if touching {
                 landings.push((handle, body));
@@ -221,8 +270,13 @@ impl FluidPipeline {
             let (pose, com) = (*rb.position(), rb.center_of_mass());
             let (linvel, angvel) = arriving
                 .iter()
-                .find(|a| a.0 == handle)
-                .map(|a| (a.1 + world.gravity * world.integration_parameters.dt, a.2))
+                .find(|a| a.blob == handle)
+                .map(|a| {
+                    (
+                        a.impact_velocity(world.gravity, world.integration_parameters.dt, com),
+                        a.angvel,
+                    )
+                })
                 .unwrap_or((rb.linvel(), rb.angvel()));
             let built = {
                 let not_blob = |h: ColliderHandle, _: &Collider| !is_blob(blob_colliders, h);
@@ -317,7 +371,7 @@ impl FluidPipeline {
             })
             .collect();
         let mut impulses = Vec::new();
-        for (k, fb) in blobs.iter_mut().enumerate() {
+        for (k, (_, fb)) in blobs.iter_mut().enumerate() {
             let State::Sliding(blob) = &mut fb.state else {
                 continue;
             };
@@ -387,7 +441,7 @@ impl FluidPipeline {
     }
 
     /// Stage 4: the flow's pushes on the props (impulses), and the motion the fluid gives the
-    /// props inside it over rapier's next step: buoyancy and Stokes drag integrated with
+    /// props inside it over rapier's next step: buoyancy and drag (Schiller-Naumann) integrated with
     /// gravity in closed form (`coupling::plan`).
     fn couple(
         &mut self,
@@ -486,7 +540,9 @@ impl FluidPipeline {
                 let buoyancy = -gravity * (density * imm.volume);
                 // It acts at the centre of the displaced fluid, so it rights a prop.
                 let torque = (imm.centre - rb.center_of_mass()).cross(buoyancy);
-                let (rate, spin_rate) = coupling::stokes_rates(&imm, viscosity.max(0.0));
+                let relative = (rb.linvel() - imm.fluid_velocity).length();
+                let (rate, spin_rate) =
+                    coupling::drag_rates(&imm, viscosity.max(0.0), density, relative);
                 let id = |b: RigidBodyHandle| {
                     let (i, g) = b.into_raw_parts();
                     (u64::from(g) << 32) | u64::from(i)
