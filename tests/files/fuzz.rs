@@ -177,9 +177,10 @@ fn check_scene(scene: &Scene, case: &str) {
 }
 
 /// The fuzzing folder: `Data/` with the fluid's files and a small flat terrain in place of
-/// the 3 MB volcano (so a config case loads in milliseconds), and `scenes/`.
-fn sandbox() -> PathBuf {
-    let dir = crate::scratch("fuzz");
+/// the 3 MB volcano (so a config case loads in milliseconds), and `scenes/`. One folder per
+/// test (`seed`): the tests run side by side, and each clears its folder first.
+fn sandbox(seed: u64) -> PathBuf {
+    let dir = crate::scratch(&format!("fuzz-{seed}"));
     let data = dir.join("Data");
     std::fs::create_dir_all(&data).unwrap();
     std::fs::create_dir_all(dir.join("scenes")).unwrap();
@@ -235,7 +236,7 @@ fn fuzz(seed: u64, original: &Path, path: &Path, load: &dyn Fn(&Path, &str) -> b
 
 #[test]
 fn fuzzed_fluid_info_files_load_or_fail_cleanly() {
-    let dir = sandbox();
+    let dir = sandbox(1);
     let original = crate::root().join("Data/fluido.obj.info");
     fuzz(1, &original, &dir.join("Data/case.info"), &|p, case| {
         read_fluid_params(p, &FluidParams::default())
@@ -246,7 +247,7 @@ fn fuzzed_fluid_info_files_load_or_fail_cleanly() {
 
 #[test]
 fn fuzzed_terrain_info_files_load_or_fail_cleanly() {
-    let dir = sandbox();
+    let dir = sandbox(2);
     let original = crate::root().join("Data/terreno.obj.info");
     let mesh = dir.join("Data/terreno.obj");
     fuzz(2, &original, &dir.join("Data/case.info"), &|p, case| {
@@ -272,7 +273,7 @@ fn fuzzed_terrain_info_files_load_or_fail_cleanly() {
 
 #[test]
 fn fuzzed_scene_files_load_or_fail_cleanly() {
-    let dir = sandbox();
+    let dir = sandbox(10);
     for (i, name) in ["flat", "honey_flat", "incline30", "bowl"]
         .iter()
         .enumerate()
@@ -293,7 +294,7 @@ fn fuzzed_scene_files_load_or_fail_cleanly() {
 
 #[test]
 fn fuzzed_configs_load_or_fail_cleanly() {
-    let dir = sandbox();
+    let dir = sandbox(3);
     let original = crate::root().join("Data/config.txt");
     fuzz(3, &original, &dir.join("Data/config.txt"), &|p, case| {
         Scene::from_config(p)
@@ -304,7 +305,7 @@ fn fuzzed_configs_load_or_fail_cleanly() {
 
 #[test]
 fn fuzzed_objs_load_or_fail_cleanly() {
-    let dir = sandbox();
+    let dir = sandbox(4);
     let original = crate::root().join("Data/fluido.obj");
     fuzz(4, &original, &dir.join("Data/case.obj"), &|p, case| {
         let Ok(mesh) = load_obj_mesh(p) else {
