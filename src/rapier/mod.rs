@@ -38,6 +38,7 @@ mod coupling;
 mod fluid_blob;
 mod ground_watch;
 mod pipeline;
+mod prop_forces;
 mod query_surface;
 mod scene_world;
 mod spawn;

@@ -8,6 +8,7 @@ use super::blob_set::{BlobHandle, BlobSet, LeftWorld};
 use super::coupling::{self, PropForces};
 use super::fluid_blob::{Handoff, State};
 use super::ground_watch::{is_ground, GroundWatch};
+use super::prop_forces::{immerse_props, prop_entry, push_props};
 use super::query_surface::{collider_id, collider_of, QuerySurface};
 use crate::math::{Real, Vector};
 use crate::pipeline::FrfPipeline;
@@ -86,7 +87,7 @@ impl Default for FluidPipeline {
     }
 }
 
-fn is_blob(blob_colliders: &[ColliderHandle], h: ColliderHandle) -> bool {
+pub(super) fn is_blob(blob_colliders: &[ColliderHandle], h: ColliderHandle) -> bool {
     blob_colliders
         .binary_search_by_key(&collider_id(h), |c| collider_id(*c))
         .is_ok()
@@ -451,138 +452,24 @@ impl FluidPipeline {
         impulses: Vec<(ColliderHandle, Vector, Vector)>,
         dt: Real,
     ) {
-        let gravity = world.gravity;
         let mut forces: Vec<PropForces> = Vec::new();
-        let entry = |forces: &mut Vec<PropForces>, world: &PhysicsWorld, h: ColliderHandle| {
-            let body = world.colliders.get(h)?.parent()?;
-            let k = match forces.binary_search_by_key(&collider_id(h), |f| collider_id(f.collider))
-            {
-                Ok(k) => k,
-                Err(k) => {
-                    forces.insert(
-                        k,
-                        PropForces {
-                            collider: h,
-                            body,
-                            displaced_volume: 0.0,
-                            buoyancy: Vector::ZERO,
-                            drag: Vector::ZERO,
-                            push: Vector::ZERO,
-                        },
-                    );
-                    k
+        push_props(world, &mut forces, impulses);
+        if !self.ground.moving_bodies {
+            for &(h, drag) in &self.drags {
+                if let Some(k) = prop_entry(&mut forces, world, h) {
+                    forces[k].drag += drag;
                 }
-            };
-            Some(k)
-        };
-        // The flow running into props.
-        for (h, j, at) in impulses {
-            let Some(k) = entry(&mut forces, world, h) else {
-                continue;
-            };
-            forces[k].push += j;
-            let body = forces[k].body;
-            if let Some(rb) = world.bodies.get_mut(body) {
-                rb.apply_impulse_at_point(-j, at, true);
             }
+            let soaks = immerse_props(world, blobs, blob_colliders, &mut forces);
+            self.apply_soaks(world, soaks, dt);
         }
-        if self.ground.moving_bodies {
-            self.prop_forces = forces;
-            return;
-        }
-        for &(h, drag) in &self.drags {
-            if let Some(k) = entry(&mut forces, world, h) {
-                forces[k].drag += drag;
-            }
-        }
-        // Props inside the fluid, gathered by body (a body may sit in several blobs, with
-        // several colliders).
-        let mut soaks: Vec<coupling::Soak> = Vec::new();
-        let handles: Vec<BlobHandle> = blobs.iter().map(|(h, _)| h).collect();
-        for handle in handles {
-            let Some(State::Sliding(blob)) = blobs.get_mut(handle).map(|b| &mut b.state) else {
-                continue;
-            };
-            let (lo, hi) = blob.bounds();
-            let aabb = rapier3d::parry::bounding_volume::Aabb::new(lo, hi);
-            let mut props: Vec<ColliderHandle> = {
-                let qp = world.broad_phase.as_query_pipeline(
-                    world.narrow_phase.query_dispatcher(),
-                    &world.bodies,
-                    &world.colliders,
-                    QueryFilter::only_dynamic().exclude_sensors(),
-                );
-                qp.intersect_aabb_conservative(aabb)
-                    .map(|(h, _)| h)
-                    .filter(|h| !is_blob(blob_colliders, *h))
-                    .collect()
-            };
-            props.sort_unstable_by_key(|c| collider_id(*c));
-            props.dedup();
-            if props.is_empty() {
-                continue;
-            }
-            let (density, viscosity) = (blob.params().density, blob.params().viscosity);
-            for h in props {
-                let Some(co) = world.colliders.get(h) else {
-                    continue;
-                };
-                let Some(imm) = coupling::immersion(blob, co) else {
-                    continue;
-                };
-                let Some(k) = entry(&mut forces, world, h) else {
-                    continue;
-                };
-                let body = forces[k].body;
-                let Some(rb) = world.bodies.get(body) else {
-                    continue;
-                };
-                let buoyancy = -gravity * (density * imm.volume);
-                // It acts at the centre of the displaced fluid, so it rights a prop.
-                let torque = (imm.centre - rb.center_of_mass()).cross(buoyancy);
-                let relative = (rb.linvel() - imm.fluid_velocity).length();
-                let (rate, spin_rate) =
-                    coupling::drag_rates(&imm, viscosity.max(0.0), density, relative);
-                let id = |b: RigidBodyHandle| {
-                    let (i, g) = b.into_raw_parts();
-                    (u64::from(g) << 32) | u64::from(i)
-                };
-                let s = match soaks.binary_search_by_key(&id(body), |s| id(s.body)) {
-                    Ok(s) => s,
-                    Err(s) => {
-                        soaks.insert(
-                            s,
-                            coupling::Soak {
-                                body,
-                                buoyancy: Vector::ZERO,
-                                torque: Vector::ZERO,
-                                rate: 0.0,
-                                rate_velocity: Vector::ZERO,
-                                spin_rate: 0.0,
-                                parts: Vec::new(),
-                            },
-                        );
-                        s
-                    }
-                };
-                let soak = &mut soaks[s];
-                soak.buoyancy += buoyancy;
-                soak.torque += torque;
-                soak.rate += rate;
-                soak.rate_velocity += imm.fluid_velocity * rate;
-                soak.spin_rate += spin_rate;
-                soak.parts.push(coupling::DragPart {
-                    blob: handle,
-                    collider: h,
-                    points: imm.points,
-                    rate,
-                    fluid_velocity: imm.fluid_velocity,
-                });
-                let f = &mut forces[k];
-                f.displaced_volume += imm.volume;
-                f.buoyancy += buoyancy;
-            }
-        }
+        self.prop_forces = forces;
+    }
+
+    /// Buoyancy and drag on each immersed body: a drag plan rapier's step follows, or (no drag)
+    /// buoyancy as a force rapier integrates with gravity.
+    fn apply_soaks(&mut self, world: &mut PhysicsWorld, soaks: Vec<coupling::Soak>, dt: Real) {
+        let gravity = world.gravity;
         for soak in soaks {
             let Some(rb) = world.bodies.get_mut(soak.body) else {
                 continue;
@@ -601,13 +488,11 @@ impl FluidPipeline {
                     self.plans.push(plan);
                 }
                 None => {
-                    // No drag: buoyancy is a force rapier integrates with gravity.
                     rb.add_force(buoyancy, true);
                     rb.add_torque(torque, true);
                     self.applied.push((body, buoyancy, torque));
                 }
             }
         }
-        self.prop_forces = forces;
     }
 }
