@@ -10,6 +10,7 @@
 //!   parry shape), the [`terrain`] builders, and the ring of rays under a point;
 //! - [`params`]: every parameter with its unit, default and range ([`FluidParams`]), and
 //!   [`materials`]: real fluids in SI units ([`Material`]);
+//! - [`laws`]: the repulsion kernel, adhesion and redistribution laws the points obey;
 //! - [`blob`]: one blob's data ([`Blob`], built by [`BlobBuilder`]) and its [`RestShape`] (the
 //!   inverse setup from a rest mesh);
 //! - [`model`]: the laws that move a blob: the paper's model ([`model::paper`]: its eleven
@@ -22,7 +23,7 @@
 //!   (features of the same names): the rapier coupling and the kiss3d views.
 //!
 //! The modules' paths from before the layers had folders ([`surface`], [`terrain`],
-//! [`rest_shape`], [`kernel`], [`laws`], [`calibrated`]) are kept as re-exports.
+//! [`rest_shape`], [`kernel`], [`calibrated`]) are kept as re-exports.
 //!
 //! ```
 //! use std::sync::Arc;
@@ -50,6 +51,7 @@ pub mod error;
 pub mod generate;
 pub mod ground;
 pub mod io;
+pub mod laws;
 pub mod materials;
 pub mod math;
 pub mod model;
@@ -64,8 +66,8 @@ pub mod render;
 // The modules' paths from before the layers had folders.
 pub use blob::rest_shape;
 pub use ground::{surface, terrain};
+pub use laws::kernel;
 pub use model::calibrated;
-pub use model::paper::{kernel, laws};
 
 pub use blob::{Blob, BlobBuilder, BlobStatus};
 pub use error::{BlobError, ConfigError, MeshFileError, ParamError, SetupError, TerrainError};

@@ -1,16 +1,14 @@
 //! [`BlobBuilder`]: a blob's parameters, laws and placement, checked, then its control points
-//! dropped onto the ground and SV built.
+//! dropped onto the ground (SV is built by the blob's model: `pipeline/build.rs`).
 
 use super::rest_shape::RestShape;
 use super::{Blob, BlobStatus};
 use crate::error::BlobError;
 use crate::ground::surface::SlidingSurface;
 use crate::ground::{Ground, Sampler};
+use crate::laws::kernel::{LinearKernel, RepulsionKernel, SmoothKernel};
+use crate::laws::{AdhesionLaw, CosineRedistribution, PaperAdhesion, RedistributionLaw};
 use crate::math::{Pose, Real, Vector, UP};
-use crate::model::paper::kernel::{LinearKernel, RepulsionKernel, SmoothKernel};
-use crate::model::paper::laws::{
-    AdhesionLaw, CosineRedistribution, PaperAdhesion, RedistributionLaw,
-};
 use crate::params::{FluidParams, KernelShape, ZeroRepulsion};
 use std::sync::Arc;
 
@@ -124,8 +122,10 @@ impl BlobBuilder {
         self
     }
 
-    /// Validates the parameters, places the control points on the surface and builds SV.
-    pub fn build(self, surface: &dyn SlidingSurface) -> Result<Blob, BlobError> {
+    /// Validates the parameters and places the control points on the surface: the blob's
+    /// data, before its model builds SV (what [`BlobBuilder::build`] adds, in the pipeline
+    /// layer that knows the models).
+    pub(crate) fn assemble(self, surface: &dyn SlidingSurface) -> Result<Blob, BlobError> {
         let p = &self.params;
         p.validate()?;
         let rest = self.rest;
@@ -236,7 +236,7 @@ impl BlobBuilder {
                 v - *nrm * v.dot(*nrm)
             })
             .collect();
-        let mut blob = Blob {
+        let blob = Blob {
             rest,
             params: self.params,
             kernel,
@@ -265,8 +265,6 @@ impl BlobBuilder {
             still_time: 0.0,
             sleep_box: (Vector::ZERO, Vector::ZERO),
         };
-        crate::model::paper::rebuild::rebuild_surface(&mut blob);
-        crate::model::calibrated::init(&mut blob);
         Ok(blob)
     }
 }

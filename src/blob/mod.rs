@@ -2,16 +2,18 @@
 //! visible surface SV rebuilt from them. How it moves is [`crate::FrfPipeline`]'s business.
 
 mod builder;
+mod model_state;
 mod rest_mesh;
 pub mod rest_shape;
 
 pub use builder::BlobBuilder;
+pub(crate) use model_state::ModelState;
 
 use crate::blob::rest_shape::RestShape;
 use crate::ground::{Ground, Sampler};
+use crate::laws::kernel::RepulsionKernel;
+use crate::laws::{AdhesionLaw, RedistributionLaw};
 use crate::math::{Real, Vector};
-use crate::model::paper::kernel::RepulsionKernel;
-use crate::model::paper::laws::{AdhesionLaw, RedistributionLaw};
 use crate::params::FluidParams;
 use std::sync::Arc;
 
@@ -59,7 +61,7 @@ pub struct Blob {
     pub(crate) time: f64,
     pub(crate) status: BlobStatus,
     /// The calibrated model's state (volume shares, thicknesses); `None` in the paper's model.
-    pub(crate) calibrated: Option<Box<crate::model::calibrated::CalibratedState>>,
+    pub(crate) calibrated: Option<Box<dyn ModelState>>,
     /// Asleep: steps skip it until something wakes it (see [`Blob::is_asleep`]).
     pub(crate) asleep: bool,
     /// How long every point has been slower than `sleep_speed`, s.

@@ -12,6 +12,7 @@
 //! rayon's threads (`FrfPipeline::step_parallel`, `FrfPipeline::step_all_parallel`) with
 //! the same bits. [`FixedStep`] is the fixed-step accumulator for scenes stepped rapier-style.
 
+mod build;
 mod fixed_step;
 mod guard;
 

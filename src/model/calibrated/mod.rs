@@ -81,11 +81,13 @@ impl Model for Calibrated {
         frame: &Frame,
         out: &mut StepReport,
     ) {
-        let Some(mut st) = blob.calibrated.take() else {
+        let Some(mut boxed) = blob.calibrated.take() else {
             return;
         };
-        advance(blob, &mut st, surface, frame, out);
-        blob.calibrated = Some(st);
+        if let Some(st) = boxed.as_any_mut().downcast_mut::<CalibratedState>() {
+            advance(blob, st, surface, frame, out);
+        }
+        blob.calibrated = Some(boxed);
     }
 
     fn recover(&mut self, blob: &mut Blob) {
@@ -97,7 +99,11 @@ impl Model for Calibrated {
         if !blob.volume.is_finite() {
             blob.volume = 0.0;
         }
-        if let Some(st) = blob.calibrated.as_mut() {
+        if let Some(st) = blob
+            .calibrated
+            .as_mut()
+            .and_then(|b| b.as_any_mut().downcast_mut::<CalibratedState>())
+        {
             st.fresh = false;
         }
     }

@@ -3,7 +3,7 @@
 
 use super::neighbours::{Grid, Pair};
 use super::thickness::{self, Estimate};
-use crate::blob::Blob;
+use crate::blob::{Blob, ModelState};
 use crate::math::{Real, Vector};
 
 /// The calibrated model's state of one blob: the volume shares and the last kernel estimates.
@@ -109,11 +109,29 @@ impl CalibratedState {
     }
 }
 
+impl ModelState for CalibratedState {
+    fn shares(&self) -> &[Real] {
+        &self.shares
+    }
+    fn support_radius(&self) -> Real {
+        self.support
+    }
+    fn boxed_clone(&self) -> Box<dyn ModelState> {
+        Box::new(self.clone())
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        self
+    }
+}
+
 impl Blob {
     /// The calibrated model's state (volume shares, thicknesses, support radius, Reynolds
     /// number), or `None` for a blob of the paper's model.
     pub fn calibrated(&self) -> Option<&CalibratedState> {
-        self.calibrated.as_deref()
+        self.calibrated.as_deref()?.as_any().downcast_ref()
     }
 }
 

@@ -14,8 +14,8 @@
 //! A frame is cut into equal sub-steps no longer than `max_substep` (and the repulsion's stable
 //! step); steps 1-9 run every sub-step, 10-11 once per frame.
 
-pub mod kernel;
-pub mod laws;
+// The kernel and the laws live below the blob that holds them; their paths here are kept.
+pub use crate::laws::{self, kernel};
 pub(crate) mod rebuild;
 pub(crate) mod repulsion;
 mod slide;

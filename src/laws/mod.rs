@@ -1,8 +1,12 @@
-//! The two laws a later calibration replaces: how adhesion damps a point's sliding, and how
-//! the thickness is redistributed from high points to low ones.
+//! The laws that act on the control points, in the layer below the blob that holds them:
+//! the repulsion kernel ([`kernel`]), and the two laws a later calibration replaces: how
+//! adhesion damps a point's sliding, and how the thickness is redistributed from high points
+//! to low ones.
 //!
-//! Both are traits, so a blob can be given another law (see [`crate::BlobBuilder`]). The
+//! All are traits, so a blob can be given another law (see [`crate::BlobBuilder`]). The
 //! defaults are the paper's, with the fixes of the model page.
+
+pub mod kernel;
 
 use crate::math::{Real, Vector};
 use crate::params::{DampingRule, FluidParams, RedistributionRule};
