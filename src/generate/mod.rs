@@ -79,10 +79,20 @@ pub fn cap_ring_counts(rings: usize, vertex_count: usize) -> Vec<usize> {
     ring_counts(rings, vertex_count)
 }
 
+/// The most vertices a generated cap may have: a million control points is far past real
+/// time, and the bound keeps a mistyped count from exhausting memory or time.
+pub const MAX_CAP_POINTS: usize = 1_000_000;
+
+/// The most rings a generated cap may have: [`MAX_CAP_POINTS`] holds at most about 816 rings
+/// of at least 3 vertices each.
+pub const MAX_CAP_RINGS: usize = 1_000;
+
 /// Whether [`cap_ring_counts`] can give `rings` rings of at least 3 vertices from
-/// `vertex_count` vertices.
+/// `vertex_count` vertices, within [`MAX_CAP_RINGS`] and [`MAX_CAP_POINTS`].
 pub fn cap_fits(rings: usize, vertex_count: usize) -> bool {
-    rings >= 1 && vertex_count >= 1 && ring_counts(rings, vertex_count).iter().all(|&n| n >= 3)
+    (1..=MAX_CAP_RINGS).contains(&rings)
+        && (1..=MAX_CAP_POINTS).contains(&vertex_count)
+        && ring_counts(rings, vertex_count).iter().all(|&n| n >= 3)
 }
 
 fn ring_counts(rings: usize, vertex_count: usize) -> Vec<usize> {

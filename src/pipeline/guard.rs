@@ -102,16 +102,38 @@ fn first_non_finite(blob: &Blob) -> Option<(&'static str, usize)> {
     bad.or_else(|| (!scalars).then_some(("surface vertex", 0)))
 }
 
-/// Puts a blob whose numbers broke back to its last finite state (`backup`, with SV rebuilt
-/// from it by its model), and freezes it.
-pub(crate) fn contain<M: Model>(model: &mut M, blob: &mut Blob, backup: &Backup) {
-    let Some((what, k)) = first_non_finite(blob) else {
-        return;
-    };
-    let reason = if what == "surface vertex" && blob.rest.drivers().is_some() {
-        format!("non-finite surface vertex {k}")
+/// The first overflow in a step's outputs, each value finite but their sums not: the kinetic
+/// energy or a speed (|H| of finite components can exceed `Real::MAX`), or a volume below zero
+/// (SV folded under SC), which no physics gives.
+fn first_overflow(blob: &Blob) -> Option<&'static str> {
+    if !blob.kinetic_energy().is_finite() {
+        Some("kinetic energy")
+    } else if !blob.max_speed().is_finite() {
+        Some("speed")
+    } else if blob.volume < -NEGATIVE_VOLUME * blob.rest.volume() {
+        Some("negative volume")
     } else {
-        format!("non-finite {what} at control point {k}{}", M::LABEL)
+        None
+    }
+}
+
+/// How far below zero, as a fraction of the rest volume, a volume may round before it counts
+/// as broken.
+const NEGATIVE_VOLUME: Real = 1e-3;
+
+/// Puts a blob whose numbers broke (non-finite, or overflowing: see `first_overflow`) back to
+/// its last finite state (`backup`, with SV rebuilt from it by its model), and freezes it.
+pub(crate) fn contain<M: Model>(model: &mut M, blob: &mut Blob, backup: &Backup) {
+    let reason = if let Some((what, k)) = first_non_finite(blob) {
+        if what == "surface vertex" && blob.rest.drivers().is_some() {
+            format!("non-finite surface vertex {k}")
+        } else {
+            format!("non-finite {what} at control point {k}{}", M::LABEL)
+        }
+    } else if let Some(what) = first_overflow(blob) {
+        format!("overflow: {what}{}", M::LABEL)
+    } else {
+        return;
     };
     log::error!("frf: blob frozen at t = {:.4} s: {reason}", blob.time);
     // The points, velocities and normals as they were before the step, and SV, lambda,
@@ -119,6 +141,14 @@ pub(crate) fn contain<M: Model>(model: &mut M, blob: &mut Blob, backup: &Backup)
     backup.restore(blob);
     blob.ground_revision = None;
     model.recover(blob);
+    // A blob built with speeds that overflow has no sane state to go back to: a frozen blob
+    // does not move, so its velocities say so.
+    if !(blob.kinetic_energy().is_finite() && blob.max_speed().is_finite()) {
+        blob.velocities.fill(Vector::ZERO);
+    }
+    if !(blob.volume >= 0.0) {
+        blob.volume = 0.0;
+    }
     blob.status = BlobStatus::Frozen {
         reason,
         time: blob.time,

@@ -109,3 +109,92 @@ fn a_corrupt_surface_freezes_the_blob() {
         b.status()
     );
 }
+
+/// Huge values (issue 12): a blob launched at 1e20 m/s has finite velocities whose kinetic
+/// energy and speeds overflow f32. The guard catches what the dynamics produce: the blob is
+/// frozen with a reason naming the overflow, and every number it reports is finite, its
+/// volume not negative.
+#[test]
+fn huge_velocity_freezes_with_an_overflow_reason() {
+    let ground = flat();
+    let mut b = BlobBuilder::new(rest())
+        .velocity(Vector::new(1e20, 0.0, 0.0))
+        .build(&ground)
+        .unwrap();
+    let mut pipeline = FrfPipeline::new();
+    for _ in 0..3 {
+        pipeline.step(&mut b, &ground, G, DT);
+    }
+    match b.status() {
+        BlobStatus::Frozen { reason, .. } => assert!(
+            reason.contains("overflow") || reason.contains("non-finite"),
+            "{reason}"
+        ),
+        s => panic!("not frozen: {s:?}"),
+    }
+    assert!(b.kinetic_energy().is_finite(), "{}", b.kinetic_energy());
+    assert!(b.max_speed().is_finite(), "{}", b.max_speed());
+    assert!(
+        b.volume().is_finite() && b.volume() >= 0.0,
+        "{}",
+        b.volume()
+    );
+    assert_finite(&b);
+}
+
+/// `FluidParams` written as a struct literal bypass the parameter table: a `point_mass` of
+/// 3e38 kg is either refused at build with a typed error naming the parameter, or built and
+/// then held by the guard: no step ever reports an energy that is not finite, and a blob
+/// whose energy overflowed is frozen saying so.
+#[test]
+fn struct_literal_huge_point_mass_is_refused_or_held() {
+    let ground = incline(60.0, 30.0);
+    let params = FluidParams {
+        point_mass: 3e38,
+        ..FluidParams::default()
+    };
+    let mut b = match BlobBuilder::new(rest()).params(params).build(&ground) {
+        Err(e) => return assert!(e.to_string().contains("point_mass"), "{e}"),
+        Ok(b) => b,
+    };
+    let mut pipeline = FrfPipeline::new();
+    for _ in 0..120 {
+        pipeline.step(&mut b, &ground, G, DT);
+        assert!(b.kinetic_energy().is_finite(), "{}", b.kinetic_energy());
+        assert!(
+            b.volume().is_finite() && b.volume() >= 0.0,
+            "{}",
+            b.volume()
+        );
+        assert_finite(&b);
+    }
+    // Sliding down 30 degrees, 3e38 kg points have an energy past f32: frozen, saying why.
+    match b.status() {
+        BlobStatus::Frozen { reason, .. } => assert!(reason.contains("overflow"), "{reason}"),
+        s => panic!("not frozen: {s:?}"),
+    }
+}
+
+/// Sizes in the builder (issue 12): a cap whose ring or point count would exhaust memory or
+/// time is refused with a typed error at once, and the bounds themselves are accepted.
+#[test]
+fn cap_sizes_past_the_bounds_are_refused() {
+    use frf::generate::{MAX_CAP_POINTS, MAX_CAP_RINGS};
+    let start = std::time::Instant::now();
+    for (rings, points) in [
+        (MAX_CAP_RINGS + 1, MAX_CAP_POINTS),
+        (7, MAX_CAP_POINTS + 1),
+        (usize::MAX, usize::MAX),
+        (1 << 40, 201),
+    ] {
+        assert!(matches!(
+            RestShape::cap(1.0, 0.5, rings, points),
+            Err(SetupError::CapSize { .. })
+        ));
+        assert!(RestShape::coarse_cap(1.0, 0.5, rings, points, 7, 201).is_err());
+        assert!(RestShape::coarse_cap(1.0, 0.5, 20, 1501, rings, points).is_err());
+    }
+    // Refused without building anything: well under a second in a debug build.
+    assert!(start.elapsed().as_secs_f64() < 1.0);
+    assert!(generate::cap_fits(MAX_CAP_RINGS / 2, MAX_CAP_POINTS));
+}
