@@ -103,23 +103,17 @@ fn first_non_finite(blob: &Blob) -> Option<(&'static str, usize)> {
 }
 
 /// The first overflow in a step's outputs, each value finite but their sums not: the kinetic
-/// energy or a speed (|H| of finite components can exceed `Real::MAX`), or a volume below zero
-/// (SV folded under SC), which no physics gives.
+/// energy or a speed (|H| of finite components can exceed `Real::MAX`). A volume below zero
+/// is not one: points pressed together in a pit fold SV under SC for a while.
 fn first_overflow(blob: &Blob) -> Option<&'static str> {
     if !blob.kinetic_energy().is_finite() {
         Some("kinetic energy")
     } else if !blob.max_speed().is_finite() {
         Some("speed")
-    } else if blob.volume < -NEGATIVE_VOLUME * blob.rest.volume() {
-        Some("negative volume")
     } else {
         None
     }
 }
-
-/// How far below zero, as a fraction of the rest volume, a volume may round before it counts
-/// as broken.
-const NEGATIVE_VOLUME: Real = 1e-3;
 
 /// Puts a blob whose numbers broke (non-finite, or overflowing: see `first_overflow`) back to
 /// its last finite state (`backup`, with SV rebuilt from it by its model), and freezes it.
@@ -145,9 +139,6 @@ pub(crate) fn contain<M: Model>(model: &mut M, blob: &mut Blob, backup: &Backup)
     // does not move, so its velocities say so.
     if !(blob.kinetic_energy().is_finite() && blob.max_speed().is_finite()) {
         blob.velocities.fill(Vector::ZERO);
-    }
-    if !(blob.volume >= 0.0) {
-        blob.volume = 0.0;
     }
     blob.status = BlobStatus::Frozen {
         reason,
