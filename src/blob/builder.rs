@@ -264,6 +264,7 @@ impl BlobBuilder {
             asleep: false,
             still_time: 0.0,
             sleep_box: (Vector::ZERO, Vector::ZERO),
+            lowest_ground: Real::INFINITY,
         };
         Ok(blob)
     }

@@ -68,6 +68,9 @@ pub struct Blob {
     pub(crate) still_time: f64,
     /// The box (points and SV, grown by the kernel's reach) it fell asleep in, m.
     pub(crate) sleep_box: (Vector, Vector),
+    /// The lowest height a supported point has stood at, m: under it by a margin, with no
+    /// ground below, the blob has left the world.
+    pub(crate) lowest_ground: Real,
 }
 
 impl Blob {

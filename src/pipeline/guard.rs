@@ -2,6 +2,7 @@
 //! freeze that keeps non-finite numbers from ever leaving a step.
 
 use crate::blob::{Blob, BlobStatus};
+use crate::ground::surface::SlidingSurface;
 use crate::math::{is_finite, Real, Vector};
 use crate::model::{Frame, Model};
 
@@ -140,6 +141,58 @@ pub(crate) fn contain<M: Model>(model: &mut M, blob: &mut Blob, backup: &Backup)
     if !(blob.kinetic_energy().is_finite() && blob.max_speed().is_finite()) {
         blob.velocities.fill(Vector::ZERO);
     }
+    blob.status = BlobStatus::Frozen {
+        reason,
+        time: blob.time,
+    };
+}
+
+/// How far below the lowest ground its points stood on a blob must have fallen, every point
+/// in the air with no ground under any, to have left the world, m: the rapier layer's
+/// `WorldBound::BelowGround` default, the same idea for the core.
+pub const LEFT_WORLD_MARGIN: Real = 50.0;
+
+/// How far down the last check looks for ground under a falling point, m.
+const LEFT_WORLD_RAY: Real = 1.0e6;
+
+/// Remembers the lowest height a supported point stood at.
+pub(crate) fn track_ground(blob: &mut Blob) {
+    for (p, s) in blob.points.iter().zip(&blob.supported) {
+        if *s {
+            blob.lowest_ground = blob.lowest_ground.min(p.y);
+        }
+    }
+}
+
+/// Freezes a blob that left the world: falling (`gravity` down), every point in the air more
+/// than [`LEFT_WORLD_MARGIN`] below the lowest ground it stood on, and no ground under any.
+/// It is never stepped again, so it costs nothing; its volume is its rest volume (the fluid
+/// is all there, but an SV over points in free fall measures nothing).
+pub(crate) fn leave_world<S: SlidingSurface + ?Sized>(
+    blob: &mut Blob,
+    surface: &S,
+    gravity: Vector,
+) {
+    let floor = blob.lowest_ground - LEFT_WORLD_MARGIN;
+    let falling = gravity.y < 0.0 && floor.is_finite();
+    if !falling
+        || blob.status != BlobStatus::Active
+        || blob.supported.iter().any(|s| *s)
+        || blob.points.iter().any(|p| !(p.y < floor))
+        || blob
+            .points
+            .iter()
+            .any(|p| surface.cast_down(*p, LEFT_WORLD_RAY).is_some())
+    {
+        return;
+    }
+    let reason = format!(
+        "left the world: every point fell over {LEFT_WORLD_MARGIN} m below the lowest ground it \
+         stood on ({:.3} m), with no ground under any",
+        blob.lowest_ground
+    );
+    log::warn!("frf: blob frozen at t = {:.4} s: {reason}", blob.time);
+    blob.volume = blob.rest.volume();
     blob.status = BlobStatus::Frozen {
         reason,
         time: blob.time,

@@ -100,3 +100,48 @@ fn spawned_inside_the_terrain() {
     let mut w = Watch::new(mesh, b);
     w.run(1.0, DT);
 }
+
+/// Blobs leaving the world (issue 12): a blob sliding down a 20 m, 30-degree slope runs off
+/// its edge (the lowest ground, y = -10 tan 30 = -5.77 m) and falls; the frame its last point
+/// passes `LEFT_WORLD_MARGIN` (50 m) below that ground, with no ground under any, it is frozen
+/// with a reason saying so, it costs nothing more (no sub-steps), and its volume ratio stays 1
+/// (not the hundreds an SV over falling points measured) to 600 s.
+#[test]
+fn a_blob_off_the_terrain_leaves_the_world() {
+    let ground = incline(20.0, 30.0);
+    let mut b = BlobBuilder::new(rest()).build(&ground).unwrap();
+    let floor = -10.0 * 30f32.to_radians().tan() - frf::pipeline::LEFT_WORLD_MARGIN;
+    let mut pipeline = FrfPipeline::new();
+    let mut left = None;
+    for frame in 1..=(600 * 60) {
+        let stats = pipeline.step(&mut b, &ground, G, DT).clone();
+        let ratio = b.volume() / b.rest().volume();
+        match (b.status(), left) {
+            (BlobStatus::Frozen { reason, time }, None) => {
+                assert!(reason.contains("left the world"), "{reason}");
+                let top = b
+                    .control_points()
+                    .iter()
+                    .map(|p| p.y)
+                    .fold(Real::MIN, Real::max);
+                left = Some((*time, top));
+            }
+            (BlobStatus::Frozen { .. }, Some(_)) => {
+                assert_eq!(stats.substeps, 0, "a blob that left still costs sub-steps");
+                assert!(
+                    (ratio - 1.0).abs() < 1e-6,
+                    "volume ratio {ratio} at frame {frame}"
+                );
+            }
+            (s, _) => assert!(left.is_none(), "came back: {s:?}"),
+        }
+    }
+    let (t, top) = left.expect("the blob never left the world");
+    eprintln!("left the world at t = {t:.3} s, its highest point at y = {top:.3} m");
+    // Frozen the frame the last point passed the floor: at ~31 m/s, within 1 m of it.
+    assert!(
+        top < floor && top > floor - 1.0,
+        "top {top} m, floor {floor} m"
+    );
+    assert!(t < 60.0, "left at t = {t} s");
+}
