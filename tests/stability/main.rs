@@ -16,6 +16,7 @@ mod containment;
 mod parallel;
 mod params;
 mod points;
+mod sizes;
 mod sleep;
 mod terrain;
 mod timestep;

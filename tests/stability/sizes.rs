@@ -1,0 +1,42 @@
+//! Blob sizes (issue 12): caps from 2 mm to 100 m keep their volume within 1e-3 in both
+//! models. (A 1 mm cap of the paper's model with default parameters spreads to 5.3 times its
+//! radius in 2 s and misses by 6.7 %, the thickness scale at its floor: not held yet.)
+
+use crate::common::*;
+use frf::*;
+use std::sync::Arc;
+
+/// Worst |V/V0 - 1| over `seconds` of a cap of radius `r` (height r / 2, the seed's 201
+/// points) on flat ground 40 r square.
+fn worst_volume(r: Real, params: FluidParams, seconds: Real) -> Real {
+    let ground = ParrySurface::heightfield(terrain::flat(40.0 * r, 40.0 * r, 0.0).unwrap());
+    let rest = Arc::new(RestShape::cap(r, 0.5 * r, 7, 201).unwrap());
+    let mut b = BlobBuilder::new(rest)
+        .params(params)
+        .build(&ground)
+        .unwrap();
+    let mut pipeline = FrfPipeline::new();
+    let mut worst: Real = 0.0;
+    for _ in 0..(seconds / DT) as usize {
+        pipeline.step(&mut b, &ground, G, DT);
+        assert_finite(&b);
+        worst = worst.max((b.volume() / b.rest().volume() - 1.0).abs());
+    }
+    worst
+}
+
+/// The volume, the conserved quantity of an incompressible fluid, over five decades of size:
+/// the paper's model (its thickness scale) and the calibrated model (its volume shares) each
+/// keep it within 1e-3 over 2 s of spreading.
+#[test]
+fn volume_is_kept_from_2_mm_to_100_m() {
+    for r in [2e-3, 1e-2, 0.1, 1.0, 10.0, 100.0] {
+        for (name, p) in [
+            ("paper", FluidParams::default()),
+            ("honey", FluidParams::preset(Material::Honey)),
+        ] {
+            let worst = worst_volume(r, p, 2.0);
+            assert!(worst < 1e-3, "r = {r} m, {name}: |V/V0 - 1| up to {worst}");
+        }
+    }
+}
