@@ -178,7 +178,8 @@ pub(crate) fn leave_world<S: SlidingSurface + ?Sized>(
     if !falling
         || blob.status != BlobStatus::Active
         || blob.supported.iter().any(|s| *s)
-        || blob.points.iter().any(|p| !(p.y < floor))
+        // The points are finite here: a non-finite one froze the blob in `contain`.
+        || blob.points.iter().any(|p| p.y >= floor)
         || blob
             .points
             .iter()

@@ -203,13 +203,51 @@ impl FrfPipeline {
             report,
         } = self;
         match blob.params.model {
-            ModelKind::Paper => guarded::<_, S, E>(paper, blob, surface, &frame, backup, report),
+            ModelKind::Paper => {
+                // With `max_substep = 0` the paper's model takes a frame in one step: one
+                // longer than the repulsion's stable step would blow up, so the frame is cut
+                // into the fewest equal frames that are stable.
+                let parts = stable_parts(blob, dt);
+                let part = Frame {
+                    dt: dt / parts as Real,
+                    ..frame
+                };
+                let mut substeps = 0;
+                for _ in 0..parts {
+                    if blob.status != BlobStatus::Active {
+                        break;
+                    }
+                    guarded::<_, S, E>(paper, blob, surface, &part, backup, report);
+                    substeps += report.stats.substeps;
+                }
+                report.stats.substeps = substeps;
+            }
             ModelKind::Calibrated => {
                 guarded::<_, S, E>(calibrated, blob, surface, &frame, backup, report)
             }
         }
         self.report.stats.total_us = us(start);
         &self.report.stats
+    }
+}
+
+/// How many equal frames a paper-model frame of `dt` s is cut into: 1, unless `max_substep`
+/// is 0 (one model step per frame) and `dt` is longer than the repulsion's stable step; then
+/// the fewest that are stable, at most `max_substeps`.
+fn stable_parts(blob: &Blob, dt: Real) -> u32 {
+    let p = &blob.params;
+    if p.max_substep > 0.0
+        || blob.stable_dt.is_nan()
+        || blob.stable_dt <= 0.0
+        || dt <= blob.stable_dt
+    {
+        return 1;
+    }
+    let wanted = (dt / blob.stable_dt).ceil();
+    if wanted.is_finite() {
+        (wanted as u32).clamp(1, p.max_substeps.max(1))
+    } else {
+        p.max_substeps.max(1)
     }
 }
 

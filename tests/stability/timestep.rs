@@ -54,8 +54,9 @@ fn a_half_second_hitch_is_thirty_frames() {
 
 /// A frame longer than `max_substeps` sub-steps can cover (here 10 s: 600 sub-steps wanted,
 /// 240 allowed) takes 240 and reports the 6 s it dropped; the blob stays finite and bounded.
-/// With `max_substep = 0` (the paper's one step per frame) a 0.5 s frame is one step of 0.5 s:
-/// coarse, but finite and bounded too.
+/// With `max_substep = 0` (the paper's one step per frame) a 0.5 s frame is cut into the
+/// fewest equal steps no longer than the repulsion's stable step: coarse, but finite and
+/// bounded too.
 #[test]
 fn overlong_frames_drop_time_and_single_steps_stay_finite() {
     let mut w = Watch::on(incline(60.0, 30.0), FluidParams::default(), Vector::ZERO);
@@ -67,8 +68,9 @@ fn overlong_frames_drop_time_and_single_steps_stay_finite() {
         ..FluidParams::default()
     };
     let mut w = Watch::on(incline(60.0, 30.0), one, Vector::ZERO);
+    let parts = (0.5 / w.blob.stable_dt()).ceil() as u32;
     for _ in 0..10 {
-        assert_eq!(w.step(0.5).substeps, 1);
+        assert_eq!(w.step(0.5).substeps, parts.max(1));
     }
     eprintln!(
         "timestep one 0.5 s step per frame: fastest {:.3} m/s (bound {:.3}), worst |V/V0 - 1| \
@@ -90,4 +92,33 @@ fn degenerate_frames_do_nothing() {
     w.pipeline.step(&mut w.blob, &w.ground, w.gravity, DT);
     assert_eq!(w.blob.control_points(), &before[..]);
     assert_eq!(w.blob.time(), 0.0);
+}
+
+/// The stiffness check with `max_substep = 0` (issue 12): the paper's one step per frame is
+/// cut by the pipeline into the fewest equal steps no longer than the repulsion's stable step
+/// (`F_max n dt^2 / (m (d0 - d_min)) < 4`, with a factor 2), so a repulsion 10 000 times the
+/// seed's stays bounded: every point under the free-fall-plus-repulsion bound, every number
+/// finite, the blob active, each internal step no longer than `stable_dt`.
+#[test]
+fn max_substep_zero_never_steps_past_the_stable_step() {
+    let params = FluidParams {
+        max_substep: 0.0,
+        max_repulsion: 1.0e4,
+        ..FluidParams::default()
+    };
+    let mut w = Watch::on(flat(), params, Vector::ZERO);
+    let stable = w.blob.stable_dt();
+    assert!(
+        stable < DT / 4.0,
+        "not stiff enough to test: stable_dt {stable} s"
+    );
+    for _ in 0..120 {
+        let stats = w.step(DT);
+        assert!(stats.substeps >= 1);
+        assert!(
+            DT / stats.substeps as Real <= stable * (1.0 + 1e-5),
+            "a step of {} s past the stable {stable} s",
+            DT / stats.substeps as Real
+        );
+    }
 }
