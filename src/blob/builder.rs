@@ -33,9 +33,9 @@ const PLACEMENT_HEIGHT: Real = 1.0e4;
 #[must_use]
 #[derive(Debug, Clone)]
 pub struct BlobBuilder {
-    rest: Arc<RestShape>,
-    params: FluidParams,
-    pose: Pose,
+    pub(crate) rest: Arc<RestShape>,
+    pub(crate) params: FluidParams,
+    pub(crate) pose: Pose,
     velocity: Vector,
     angular_velocity: Vector,
     spin_centre: Vector,

@@ -122,19 +122,19 @@ impl BlobSet {
         spawn::validate(&builder)?;
         let lift = spawn::lift_out_of_ground(&builder, world);
         if lift > LIFT_TOLERANCE {
-            builder.pose.translation.y += lift;
+            builder.core.pose.translation.y += lift;
         }
-        let rest = &builder.rest;
+        let rest = &builder.core.rest;
         let body = world.insert_body(
             RigidBodyBuilder::dynamic()
-                .pose(builder.pose)
+                .pose(builder.core.pose)
                 .linvel(builder.linvel)
                 .angvel(builder.angvel)
                 .ccd_enabled(true),
         );
         let hull = ColliderBuilder::convex_hull(rest.surface_vertices())
             .unwrap_or_else(|| ColliderBuilder::ball(rest.radius().max(1e-3)))
-            .mass(builder.params.density * rest.volume())
+            .mass(builder.core.params.density * rest.volume())
             .friction(0.0)
             .restitution(0.0);
         let collider = world.insert_collider(hull, Some(body));

@@ -5,13 +5,13 @@ use crate::{RestShape, Vector};
 use std::sync::Arc;
 
 /// Spawns a blob into a rapier scene: its rest mesh, parameters, pose and velocity.
+///
+/// The blob's shape, parameters, laws and pose are a core [`BlobBuilder`]'s (used again when
+/// the blob lands); this adds only the rigid body's velocities for the flight.
 #[must_use]
 #[derive(Debug, Clone)]
 pub struct FluidBlobBuilder {
     pub(crate) core: BlobBuilder,
-    pub(crate) rest: Arc<RestShape>,
-    pub(crate) params: FluidParams,
-    pub(crate) pose: Pose,
     pub(crate) linvel: Vector,
     pub(crate) angvel: Vector,
 }
@@ -20,10 +20,7 @@ impl FluidBlobBuilder {
     /// A blob of this rest shape, default parameters, at the origin, at rest.
     pub fn new(rest: Arc<RestShape>) -> Self {
         Self {
-            core: BlobBuilder::new(rest.clone()),
-            rest,
-            params: FluidParams::default(),
-            pose: Pose::IDENTITY,
+            core: BlobBuilder::new(rest),
             linvel: Vector::ZERO,
             angvel: Vector::ZERO,
         }
@@ -31,19 +28,19 @@ impl FluidBlobBuilder {
 
     /// The model's parameters (`density` gives the body's mass).
     pub fn params(mut self, params: FluidParams) -> Self {
-        self.params = params;
+        self.core = self.core.params(params);
         self
     }
 
     /// The rest shape's pose (its base plane's centre and orientation), m.
     pub fn pose(mut self, pose: Pose) -> Self {
-        self.pose = pose;
+        self.core = self.core.pose(pose);
         self
     }
 
     /// The rest shape's position (its base plane's centre), m.
     pub fn translation(mut self, translation: Vector) -> Self {
-        self.pose.translation = translation;
+        self.core = self.core.position(translation);
         self
     }
 

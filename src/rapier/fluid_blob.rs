@@ -50,7 +50,7 @@ impl std::fmt::Debug for FluidBlob {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("FluidBlob")
             .field("phase", &self.phase())
-            .field("points", &self.spec.rest.len())
+            .field("points", &self.spec.core.rest.len())
             .finish()
     }
 }
@@ -98,17 +98,17 @@ impl FluidBlob {
 
     /// The rest shape.
     pub fn rest(&self) -> &Arc<RestShape> {
-        &self.spec.rest
+        &self.spec.core.rest
     }
 
     /// The parameters.
     pub fn params(&self) -> &FluidParams {
-        &self.spec.params
+        &self.spec.core.params
     }
 
     /// The blob's mass, density x rest volume, kg.
     pub fn mass(&self) -> Real {
-        self.spec.params.density * self.spec.rest.volume()
+        self.spec.core.params.density * self.spec.core.rest.volume()
     }
 
     /// What it brought to the ground, once it has landed.
@@ -123,6 +123,7 @@ impl FluidBlob {
             State::Flying { body, .. } => {
                 let pose = world.bodies[*body].position();
                 self.spec
+                    .core
                     .rest
                     .surface_vertices()
                     .iter()

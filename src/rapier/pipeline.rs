@@ -285,7 +285,6 @@ impl FluidPipeline {
                 let spec = &blobs.get(handle).expect("listed above").spec;
                 spec.core
                     .clone()
-                    .params(spec.params.clone())
                     .pose(pose)
                     .rigid_velocity(linvel, angvel, com)
                     .build(&surface)

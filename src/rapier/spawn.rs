@@ -27,7 +27,7 @@ pub enum InsertError {
 /// Everything the model would refuse at landing, refused now: the builder is built once on a
 /// flat plane under its pose (the blob is dropped; only the checks matter).
 pub(crate) fn validate(spec: &FluidBlobBuilder) -> Result<(), InsertError> {
-    let pose = spec.pose;
+    let pose = spec.core.pose;
     let finite = [
         ("pose", pose.translation, pose.rotation.is_finite()),
         ("linvel", spec.linvel, true),
@@ -47,11 +47,7 @@ pub(crate) fn validate(spec: &FluidBlobBuilder) -> Result<(), InsertError> {
         SharedShape::halfspace(UP),
         Pose::from_translation(pose.translation),
     );
-    spec.core
-        .clone()
-        .params(spec.params.clone())
-        .pose(pose)
-        .build(&plane)?;
+    spec.core.clone().pose(pose).build(&plane)?;
     Ok(())
 }
 
@@ -65,8 +61,8 @@ const FAR_ABOVE: Real = 1.0e4;
 /// is cast from far above, so a blob spawned under a heightfield finds the surface over it,
 /// while one spawned under an overhang keeps the ground beneath it.
 pub(crate) fn lift_out_of_ground(spec: &FluidBlobBuilder, world: &PhysicsWorld) -> Real {
-    let pose = spec.pose;
-    let rest = &spec.rest;
+    let pose = spec.core.pose;
+    let rest = &spec.core.rest;
     let posed: Vec<Vector> = rest
         .surface_vertices()
         .iter()
