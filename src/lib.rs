@@ -69,7 +69,7 @@ pub use ground::{surface, terrain};
 pub use laws::kernel;
 pub use model::calibrated;
 
-pub use blob::{Blob, BlobBuilder, BlobStatus};
+pub use blob::{Blob, BlobBuilder, BlobStatus, MIN_PAPER_RADIUS};
 pub use error::{BlobError, ConfigError, MeshFileError, ParamError, SetupError, TerrainError};
 pub use kernel::{LinearKernel, RepulsionKernel, SmoothKernel};
 pub use laws::{AdhesionLaw, CosineRedistribution, PaperAdhesion, RedistributionLaw};

@@ -12,6 +12,10 @@ use crate::math::{Pose, Real, Vector, UP};
 use crate::params::{FluidParams, KernelShape, ZeroRepulsion};
 use std::sync::Arc;
 
+/// The smallest footprint radius the paper's model holds its volume at, m (a 2 mm cap keeps
+/// it within 1e-3; a 1 mm one drifts by 7 %): smaller blobs are refused at build.
+pub const MIN_PAPER_RADIUS: Real = 2.0e-3;
+
 /// How far above a blob's given position its placement looks for ground when there is none
 /// just below, m.
 const PLACEMENT_HEIGHT: Real = 1.0e4;
@@ -136,6 +140,21 @@ impl BlobBuilder {
                 "calibrated",
                 "the calibrated model needs a rest shape whose SV is its control mesh, \
                  not a finer surface mesh driven by coarser control points",
+            )
+            .into());
+        }
+        if p.model == crate::params::ModelKind::Paper && rest.radius() < MIN_PAPER_RADIUS {
+            // Measured (tests/stability/sizes.rs): below this the paper's thickness scale
+            // reaches its floor while the blob spreads, and the volume drifts by percents.
+            return Err(crate::error::ParamError::new(
+                "model",
+                "paper",
+                format!(
+                    "a blob of radius {:.2e} m is smaller than the paper model holds \
+                     ({MIN_PAPER_RADIUS} m: its volume would drift); use model = calibrated \
+                     (held to 1 mm) or a larger rest shape",
+                    rest.radius()
+                ),
             )
             .into());
         }

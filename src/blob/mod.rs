@@ -6,7 +6,7 @@ mod model_state;
 mod rest_mesh;
 pub mod rest_shape;
 
-pub use builder::BlobBuilder;
+pub use builder::{BlobBuilder, MIN_PAPER_RADIUS};
 pub(crate) use model_state::ModelState;
 
 use crate::blob::rest_shape::RestShape;
