@@ -13,7 +13,6 @@
 //! `--seconds S` works there too: the window closes (or the headless frames stop) after S s
 //! of simulated time.
 
-#[cfg(not(feature = "render"))]
 mod common;
 
 use frf::rapier::{BlobSet, FluidBlobBuilder};
@@ -22,9 +21,20 @@ use frf::{FluidParams, RestShape};
 use rapier3d::prelude::*;
 use std::sync::Arc;
 
+/// The whole demo for a headless run with no `--frames`: 20 s in 80 frames.
+#[cfg(feature = "render")]
+const DEMO: frf::render::Demo = frf::render::Demo {
+    seconds: 20.0,
+    frames: 80,
+};
+
+const ABOUT: &str = "\
+Six lava blobs thrown onto rolling hills: each flies, lands and slides into the valleys.";
+
 /// The scene: rolling hills (the paper's parametric heightmap, waves summed) and six blobs
-/// above them, thrown in different directions.
-fn scene() -> (PhysicsWorld, BlobSet) {
+/// above them, thrown in different directions, their parameters changed by the `--set`
+/// pairs `sets`.
+fn scene(sets: &[(String, String)]) -> Result<(PhysicsWorld, BlobSet), String> {
     let mut world = PhysicsWorld::default();
     let hills = ParametricHeightmap {
         size_x: 60.0,
@@ -51,10 +61,11 @@ fn scene() -> (PhysicsWorld, BlobSet) {
         let a = k as f32 * std::f32::consts::TAU / 6.0;
         let at = Vector::new(6.0 * a.cos(), 8.0 + k as f32, 6.0 * a.sin());
         let throw = Vector::new(-1.5 * a.sin(), 2.0, 1.5 * a.cos());
-        let params = FluidParams {
+        let mut params = FluidParams {
             adhesion: 0.88 + 0.02 * k as f32,
             ..FluidParams::default()
         };
+        common::set_params(&mut params, sets)?;
         blobs.insert(
             FluidBlobBuilder::new(rest.clone())
                 .params(params)
@@ -64,47 +75,58 @@ fn scene() -> (PhysicsWorld, BlobSet) {
             &mut world,
         );
     }
-    (world, blobs)
+    Ok((world, blobs))
 }
 
 /// The window: one fluid view per blob, the hills drawn from their heightfield collider.
 #[cfg(feature = "render")]
 fn main() {
-    use frf::render::app::{self, RapierSim};
-    use frf::render::{block_on, headless::USAGE, RenderArgs, SceneSetup};
-    use std::path::Path;
-    let args = match RenderArgs::parse(std::env::args().skip(1)) {
-        Ok(a) => a,
-        Err(e) => {
-            eprintln!("drop_blobs: {e}");
-            std::process::exit(1);
-        }
-    };
-    if args.rest.iter().any(|a| a == "--help" || a == "-h") {
-        println!("drop_blobs [options]\n{USAGE}");
-        return;
-    }
-    let (world, blobs) = scene();
-    let mut sim = RapierSim::new(world, blobs);
-    let mut setup = SceneSetup::with_assets(&Path::new(env!("CARGO_MANIFEST_DIR")).join("Data"));
-    setup.camera_position = frf::render::kiss3d::prelude::Vec3::new(26.0, 20.0, 26.0);
-    setup.camera_target = frf::render::kiss3d::prelude::Vec3::new(0.0, 1.0, 0.0);
-    setup.follow_distance = 30.0;
-    if let Err(e) = block_on(app::run(&args, "drop_blobs", &setup, &mut sim, &[])) {
+    if let Err(e) = windowed() {
         eprintln!("drop_blobs: {e}");
         std::process::exit(1);
     }
+}
+
+#[cfg(feature = "render")]
+fn windowed() -> Result<(), String> {
+    use frf::render::app::{self, RapierSim};
+    use frf::render::kiss3d::prelude::Vec3;
+    use frf::render::{block_on, headless::USAGE, RenderArgs, SceneSetup};
+    use std::path::Path;
+    let args = RenderArgs::parse(std::env::args().skip(1))?;
+    if args.help {
+        println!("drop_blobs [options]\n{ABOUT}\n{USAGE}");
+        return Ok(());
+    }
+    args.no_positional()?;
+    let (world, blobs) = scene(&args.sets)?;
+    let mut sim = RapierSim::new(world, blobs);
+    let mut setup = SceneSetup::with_assets(&Path::new(env!("CARGO_MANIFEST_DIR")).join("Data"));
+    setup.camera_position = Vec3::new(26.0, 20.0, 26.0);
+    setup.camera_target = Vec3::new(0.0, 1.0, 0.0);
+    setup.follow_distance = 30.0;
+    setup.demo = DEMO;
+    let run = block_on(app::run(&args, "drop_blobs", &setup, &mut sim, &[]))
+        .map_err(|e| e.to_string())?;
+    if let Some(written) = run.written {
+        println!(
+            "drop_blobs: {:.1} s simulated in {} frames; wrote {written}",
+            run.time, run.frames
+        );
+    }
+    Ok(())
 }
 
 /// The text: one line per simulated second.
 #[cfg(not(feature = "render"))]
 fn main() {
     use frf::rapier::Phase;
-    let seconds = common::seconds_arg(20.0).unwrap_or_else(|e| {
-        eprintln!("drop_blobs: {e}");
-        std::process::exit(1);
-    });
-    let (mut world, mut blobs) = scene();
+    let (seconds, (mut world, mut blobs)) = common::text_args("drop_blobs", ABOUT, 20.0)
+        .and_then(|args| Ok((args.seconds, scene(&args.sets)?)))
+        .unwrap_or_else(|e| {
+            eprintln!("drop_blobs: {e}");
+            std::process::exit(1);
+        });
     common::print_each_second(&mut world, &mut blobs, seconds, |_, world, blobs| {
         let mut line = String::new();
         for (_, b) in blobs.iter() {

@@ -15,9 +15,10 @@
 //! ```
 //!
 //! `--seconds S` works there too: the window closes (or the headless frames stop) after S s
-//! of simulated time.
+//! of simulated time. With no display it renders the whole demo (12 s) as
+//! `frames/props.gif` and six stills. `--set KEY=VALUE` changes a fluid parameter of both
+//! blobs; `--help` lists the flags.
 
-#[cfg(not(feature = "render"))]
 mod common;
 
 use frf::rapier::{BlobSet, FluidBlobBuilder};
@@ -32,7 +33,20 @@ struct Props {
     wood: RigidBodyHandle,
 }
 
-fn scene() -> (PhysicsWorld, BlobSet, Props) {
+/// The whole demo for a headless run with no `--frames`: the lava down the ramp into the
+/// props and the balls in the glue, 12 s in 72 frames.
+#[cfg(feature = "render")]
+const DEMO: frf::render::Demo = frf::render::Demo {
+    seconds: 12.0,
+    frames: 72,
+};
+
+const ABOUT: &str = "\
+Lava down a ramp into a light crate (pushed) and a heavy block (it holds the flow back); a
+steel ball (it sinks) and a wooden one (it floats) in a glue pool.";
+
+/// The scene, every blob's parameters changed by the `--set` pairs `sets`.
+fn scene(sets: &[(String, String)]) -> Result<(PhysicsWorld, BlobSet, Props), String> {
     let mut world = PhysicsWorld::default();
     // Flat ground (y = 0), and a 20-degree ramp at x < 0 coming down onto it.
     world.insert_collider(
@@ -72,19 +86,23 @@ fn scene() -> (PhysicsWorld, BlobSet, Props) {
     let heavy_block = boxy(&mut world, on_ramp(-4.0, -5.2, 0.4), 0.4, 2.0e4);
     let rest = Arc::new(RestShape::cap(1.0, 0.5, 7, 201).expect("a cap"));
     let mut blobs = BlobSet::new();
+    let mut lava = FluidParams::default();
+    common::set_params(&mut lava, sets)?;
     blobs.insert(
         FluidBlobBuilder::new(rest)
+            .params(lava)
             .translation(Vector::new(-8.5, 4.0, -6.0))
             .linvel(Vector::new(1.0, 0.0, 0.0)),
         &mut world,
     );
     // The glue pool at x = 8 and the two balls above it.
-    let glue = FluidParams {
+    let mut glue = FluidParams {
         density: 1200.0,
         viscosity: 2000.0,
         max_repulsion: 0.0,
         ..FluidParams::default()
     };
+    common::set_params(&mut glue, sets)?;
     let pool = Arc::new(RestShape::cap(2.5, 0.9, 10, 500).expect("a cap"));
     blobs.insert(
         FluidBlobBuilder::new(pool)
@@ -99,7 +117,7 @@ fn scene() -> (PhysicsWorld, BlobSet, Props) {
     };
     let steel = ball(&mut world, Vector::new(7.4, 1.4, 6.0), 7800.0);
     let wood = ball(&mut world, Vector::new(8.6, 1.4, 6.0), 500.0);
-    (
+    Ok((
         world,
         blobs,
         Props {
@@ -108,29 +126,32 @@ fn scene() -> (PhysicsWorld, BlobSet, Props) {
             steel,
             wood,
         },
-    )
+    ))
 }
 
 /// The window: the ground and the ramp from their colliders, the lava (textured) and the glue
 /// pool (plain amber), the crates and the balls.
 #[cfg(feature = "render")]
 fn main() {
+    if let Err(e) = windowed() {
+        eprintln!("props: {e}");
+        std::process::exit(1);
+    }
+}
+
+#[cfg(feature = "render")]
+fn windowed() -> Result<(), String> {
     use frf::render::app::{self, Look, RapierSim};
     use frf::render::kiss3d::prelude::Vec3;
     use frf::render::{block_on, headless::USAGE, Color, RenderArgs, SceneSetup};
     use std::path::Path;
-    let args = match RenderArgs::parse(std::env::args().skip(1)) {
-        Ok(a) => a,
-        Err(e) => {
-            eprintln!("props: {e}");
-            std::process::exit(1);
-        }
-    };
-    if args.rest.iter().any(|a| a == "--help" || a == "-h") {
-        println!("props [options]\n{USAGE}");
-        return;
+    let args = RenderArgs::parse(std::env::args().skip(1))?;
+    if args.help {
+        println!("props [options]\n{ABOUT}\n{USAGE}");
+        return Ok(());
     }
-    let (world, blobs, props) = scene();
+    args.no_positional()?;
+    let (world, blobs, props) = scene(&args.sets)?;
     // The blobs in insertion order: the lava, then the glue pool.
     let glue = blobs.iter().nth(1).map(|(h, _)| h).expect("two blobs");
     let looks = [
@@ -145,20 +166,27 @@ fn main() {
     setup.camera_position = Vec3::new(4.0, 14.0, 22.0);
     setup.camera_target = Vec3::new(0.0, 0.5, 0.0);
     setup.follow_distance = 17.0;
-    if let Err(e) = block_on(app::run(&args, "props", &setup, &mut sim, &looks)) {
-        eprintln!("props: {e}");
-        std::process::exit(1);
+    setup.demo = DEMO;
+    let run =
+        block_on(app::run(&args, "props", &setup, &mut sim, &looks)).map_err(|e| e.to_string())?;
+    if let Some(written) = run.written {
+        println!(
+            "props: {:.1} s simulated in {} frames; wrote {written}",
+            run.time, run.frames
+        );
     }
+    Ok(())
 }
 
 /// The text: one line per simulated second.
 #[cfg(not(feature = "render"))]
 fn main() {
-    let seconds = common::seconds_arg(12.0).unwrap_or_else(|e| {
-        eprintln!("props: {e}");
-        std::process::exit(1);
-    });
-    let (mut world, mut blobs, props) = scene();
+    let (seconds, (mut world, mut blobs, props)) = common::text_args("props", ABOUT, 12.0)
+        .and_then(|args| Ok((args.seconds, scene(&args.sets)?)))
+        .unwrap_or_else(|e| {
+            eprintln!("props: {e}");
+            std::process::exit(1);
+        });
     let start = |b: RigidBodyHandle, w: &PhysicsWorld| w.bodies[b].translation();
     let (crate0, block0) = (
         start(props.light_crate, &world),

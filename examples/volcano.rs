@@ -6,13 +6,16 @@
 //! cargo run --release --features render --example volcano [-- CONFIG] [--headless --frames N --out DIR]
 //! ```
 //!
+//! With no display (or with `--headless` and no `--frames`) it renders the whole demo, some
+//! 45 simulated seconds, as `frames/volcano.gif` and six stills `frames/frame_NNNN.png`.
+//!
 //! `CONFIG` is `Data/config.txt` by default: the terrain (a fixed rapier collider), the fluid,
 //! the launch position and velocity and the step come from it through
 //! `frf::io::scene::Scene`, the camera, light and window keys through
 //! `frf::render::SceneSetup`. Keys: Q/A/Z render modes, W/S control points, E/D SC normals,
 //! T/G and R/F terrain normals, mouse and arrows for the camera, Space or L to relaunch, P to
 //! pause, H for help (`--help` lists the command line; `--seconds S` stops after S simulated
-//! seconds). The mass lands about a third of the way down, slides to the foot in some 30 s
+//! seconds; `--set KEY=VALUE` changes a fluid parameter). The mass lands about a third of the way down, slides to the foot in some 30 s
 //! and stops there, on the level floor of the moat around the cone (see
 //! `frf::generate::VolcanoShape`).
 //!
@@ -20,11 +23,20 @@
 //! fixed number of steps per frame (`--steps-per-frame`, default 1), so the frames are
 //! deterministic.
 
+mod common;
+
 use frf::io::scene::Scene;
 use frf::rapier::BlobSet;
 use frf::render::app::{self, RapierSim};
-use frf::render::{block_on, RenderArgs, SceneSetup};
+use frf::render::{block_on, Demo, RenderArgs, SceneSetup};
 use std::path::PathBuf;
+
+/// The whole demo, for a headless run with no `--frames`: flight (about 1.5 s), landing,
+/// the slide to the foot (some 30 s) and the mass at rest, in 90 frames of 30 steps.
+pub const DEMO: Demo = Demo {
+    seconds: 45.0,
+    frames: 90,
+};
 
 /// The demo's physics: a rapier world whose ground is the volcano (a fixed collider of the
 /// scene's surface), and the lava mass thrown from `launch_position` at `launch_velocity`;
@@ -40,32 +52,40 @@ fn physics(scene: &Scene) -> RapierSim {
     })
 }
 
+const ABOUT: &str = "\
+The paper's volcano: a lava mass thrown at the flank flies, lands, slides to the foot and
+stops. CONFIG is the scene file (default Data/config.txt). With no display, it renders the
+whole demo headless: ./frames/volcano.gif and a few stills ./frames/frame_NNNN.png.";
+
 async fn run() -> Result<(), String> {
     let args = RenderArgs::parse(std::env::args().skip(1))?;
-    if args.rest.iter().any(|a| a == "--help" || a == "-h") {
+    if args.help {
         println!(
-            "volcano [CONFIG] [options]\n{}",
+            "volcano [CONFIG] [options]\n{ABOUT}\n{}",
             frf::render::headless::USAGE
         );
         return Ok(());
     }
     let config = args
-        .rest
-        .first()
+        .one_positional()?
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from("Data/config.txt"));
-    if let Some(extra) = args.rest.get(1) {
-        return Err(format!("unknown argument `{extra}` (see --help)"));
-    }
-    let scene = Scene::from_config(&config).map_err(|e| e.to_string())?;
-    let setup = SceneSetup::from_config(&config, &scene).map_err(|e| e.to_string())?;
+    let mut scene = Scene::from_config(&config).map_err(|e| e.to_string())?;
+    common::set_params(&mut scene.params, &args.sets)?;
+    let mut setup = SceneSetup::from_config(&config, &scene).map_err(|e| e.to_string())?;
+    setup.demo = DEMO;
     let mut sim = physics(&scene);
-    app::run(&args, "volcano", &setup, &mut sim, &[])
+    let run = app::run(&args, "volcano", &setup, &mut sim, &[])
         .await
         .map_err(|e| e.to_string())?;
+    if let Some(written) = run.written {
+        println!(
+            "volcano: {:.1} s simulated in {} frames; wrote {written}",
+            run.time, run.frames
+        );
+    }
     Ok(())
 }
-
 fn main() {
     if let Err(e) = block_on(run()) {
         eprintln!("volcano: {e}");

@@ -18,6 +18,7 @@
 //! ```
 
 use super::headless::{RenderArgs, Surface};
+use super::hud::mean_speed;
 use super::{fluid_phase, TerrainView};
 use super::{v3, Color, Command, FluidFrame, RenderError, SceneSetup, SceneView, Status};
 use crate::rapier::{BlobHandle, BlobSet, FluidPipeline, Phase};
@@ -118,8 +119,15 @@ pub fn fluid_frames<'a>(blobs: &'a BlobSet, world: &PhysicsWorld) -> Vec<FluidFr
                 vertices: Cow::Borrowed(s.surface_vertices()),
                 blob: Some(s),
                 phase: fluid_phase(s),
+                speed: mean_speed(s),
             },
-            _ => FluidFrame::flying(b.surface_vertices(world)),
+            _ => {
+                let speed = b
+                    .body()
+                    .and_then(|h| world.bodies.get(h))
+                    .map_or(0.0, |body| body.linvel().length());
+                FluidFrame::flying(b.surface_vertices(world), speed)
+            }
         })
         .collect()
 }
@@ -239,20 +247,31 @@ pub fn fixed_terrain(
     Ok(views)
 }
 
-/// Runs `sim` in a window titled `title`, or headless (see [`RenderArgs`]): one fluid view per
-/// blob, the dynamic bodies (see [`BodyViews`]) and, if `setup` has no terrain, the fixed
+/// What [`run`] did.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RunSummary {
+    /// Headless frames rendered (0 in a window).
+    pub frames: usize,
+    /// Simulated time at the end, s.
+    pub time: f64,
+    /// What was written (the animation and the stills), for the program to say where.
+    pub written: Option<String>,
+}
+
+/// Runs `sim` in a window titled `frf: NAME`, or headless (see [`RenderArgs`]): one fluid view
+/// per blob, the dynamic bodies (see [`BodyViews`]) and, if `setup` has no terrain, the fixed
 /// colliders (see [`fixed_terrain`]). Windowed, the physics steps at its fixed `dt` against
-/// wall time; headless, `args.steps_per_frame` steps between frames (deterministic frames).
+/// wall time; headless, a fixed number of steps between frames (deterministic frames): with
+/// no `--frames`, `setup.demo`, the whole demo, as an animation and a few stills.
 /// It ends when the window is closed, the headless frames are all rendered or, with
 /// `--seconds S`, at the first frame showing `S` s of simulated time.
-/// Returns the number of headless frames rendered (0 in a window).
 pub async fn run<S: Simulation>(
     args: &RenderArgs,
-    title: &str,
+    name: &str,
     setup: &SceneSetup,
     sim: &mut S,
     looks: &[Look],
-) -> Result<usize, RenderError> {
+) -> Result<RunSummary, RenderError> {
     let mut setup = setup.clone();
     setup.settings = args.settings;
     setup.camera = args.camera;
@@ -262,8 +281,12 @@ pub async fn run<S: Simulation>(
     if let Some([x, y, z]) = args.look {
         setup.camera_target = Vec3::new(x, y, z);
     }
+    let dt = sim.world().integration_parameters.dt;
+    let plan = args.headless_plan(setup.demo, dt);
     let (w, h) = setup.window_size;
-    let mut surface = Surface::open(args, &format!("frf: {title}"), w, h).await;
+    let mut surface = Surface::open(args, &plan, name, w, h)
+        .await
+        .map_err(RenderError::Output)?;
     let mut view = SceneView::new(&setup, surface.window_mut())?;
     if setup.terrain.is_none() {
         let texture = setup.terrain_texture.clone();
@@ -281,10 +304,10 @@ pub async fn run<S: Simulation>(
     }
     let mut bodies = BodyViews::new(&mut view.root, sim.world(), sim.blobs(), looks);
 
-    let dt = sim.world().integration_parameters.dt;
     let mut paused = false;
     let mut accumulator = 0.0f64;
     let mut last = Instant::now();
+    let mut total_us = None;
     loop {
         let now = Instant::now();
         let wall = now.duration_since(last).as_secs_f64();
@@ -299,22 +322,29 @@ pub async fn run<S: Simulation>(
                 Command::Follow | Command::Quit => {}
             }
         }
-        if surface.is_headless() {
+        let steps = if surface.is_headless() {
             if !paused && surface.rendered() > 0 {
-                for _ in 0..args.steps_per_frame {
-                    sim.step();
-                }
+                plan.steps_per_frame
+            } else {
+                0
             }
         } else if !paused {
             // Fixed steps against wall time; at most 8 per frame, the rest is dropped.
             accumulator = (accumulator + wall).min(8.0 * dt as f64);
-            while accumulator >= dt as f64 {
-                sim.step();
-                accumulator -= dt as f64;
-            }
+            let n = (accumulator / dt as f64).floor();
+            accumulator -= n * dt as f64;
+            n as usize
+        } else {
+            0
+        };
+        for _ in 0..steps {
+            let t = Instant::now();
+            sim.step();
+            total_us = Some(t.elapsed().as_secs_f64() * 1e6);
         }
         let status = Status {
             step_us: sim.step_us(),
+            total_us,
             paused,
             time: sim.time(),
             ..Status::default()
@@ -326,7 +356,7 @@ pub async fn run<S: Simulation>(
             .seconds
             .is_some_and(|s| sim.time() >= s - 0.5 * dt as f64);
         // Headless, a frame is `steps_per_frame` fixed steps of simulated time.
-        let frame_dt = dt * args.steps_per_frame as f32;
+        let frame_dt = dt * plan.steps_per_frame as f32;
         if !view
             .frame_fluids(&mut surface, &fluids, &status, frame_dt)
             .await
@@ -335,12 +365,12 @@ pub async fn run<S: Simulation>(
             break;
         }
     }
-    if let Surface::Offscreen { out: Some(dir), .. } = &surface {
-        println!(
-            "{title}: wrote {} frames into {}",
-            surface.rendered(),
-            dir.display()
-        );
+    if let Some(e) = surface.error() {
+        return Err(RenderError::Output(e.to_string()));
     }
-    Ok(surface.rendered())
+    Ok(RunSummary {
+        frames: surface.rendered(),
+        time: sim.time(),
+        written: surface.finish(),
+    })
 }

@@ -11,9 +11,10 @@
 //!   lines and points each frame ([`DebugViews`]);
 //! - [`Controls`] and [`hud`]: keys, camera movement, the help and status lines;
 //! - [`SceneView`]: all of the above as one scene with its camera;
-//! - [`headless`]: the command line (`--headless --frames N --out DIR`, render mode and debug
-//!   toggles) and [`Surface`], a window or an off-screen surface (no display needed) that
-//!   writes `frame_0000.png`, ...
+//! - [`args`]: the command line (`--headless`, `--frames N --out DIR`, render mode and debug
+//!   toggles, `--set`) and what a headless run renders ([`Demo`]: by default the whole demo);
+//! - [`headless`]: [`Surface`], a window or an off-screen surface (no display needed) whose
+//!   frames a [`recording::Recorder`] writes as PNG stills and a GIF animation;
 //!
 //! - [`app`] (with the `rapier` feature): a rapier scene with blobs, flying or sliding, and
 //!   its props, in a window or headless: the loop the rapier examples share.
@@ -32,13 +33,16 @@
 //! [`hud`]: crate::render::hud
 //! [`SceneView`]: crate::render::SceneView
 //! [`headless`]: crate::render::headless
+//! [`args`]: crate::render::args
+//! [`Demo`]: crate::render::Demo
 //! [`Surface`]: crate::render::Surface
 //!
 //! ```no_run
-//! use frf::render::{RenderArgs, SceneSetup, SceneView, Status, Surface};
+//! use frf::render::{Demo, RenderArgs, SceneSetup, SceneView, Status, Surface};
 //! # async fn demo(blob: &frf::Blob) -> Result<(), Box<dyn std::error::Error>> {
 //! let args = RenderArgs::parse(std::env::args().skip(1))?;
-//! let mut surface = Surface::open(&args, "demo", 800, 600).await;
+//! let plan = args.headless_plan(Demo::default(), 1.0 / 60.0);
+//! let mut surface = Surface::open(&args, &plan, "demo", 800, 600).await?;
 //! let mut view = SceneView::new(&SceneSetup::default(), surface.window_mut())?;
 //! view.add_fluid(blob, None)?;
 //! while view.frame(&mut surface, &[blob], &Status::default(), 1.0 / 60.0).await {}
@@ -47,21 +51,25 @@
 
 #[cfg(feature = "rapier")]
 pub mod app;
+pub mod args;
 pub mod controls;
 pub mod debug_views;
 mod environment;
 mod fluid_view;
 pub mod headless;
 pub mod hud;
+pub mod recording;
 mod scene_view;
 mod terrain_view;
 mod textures;
 
+pub use args::{CameraMode, Demo, HeadlessPlan, RenderArgs};
 pub use controls::{Command, Controls};
 pub use environment::{LightView, SkyView};
 pub use fluid_view::FluidView;
-pub use headless::{block_on, display_available, CameraMode, RenderArgs, Surface};
+pub use headless::{block_on, display_available, Surface};
 pub use hud::{fluid_phase, Status};
+pub use recording::Recorder;
 pub use scene_view::{obj_texture, FluidFrame, SceneSetup, SceneView, TerrainSource};
 pub use terrain_view::TerrainView;
 
@@ -125,7 +133,7 @@ pub struct ViewSettings {
     pub debug: DebugViews,
     /// The key help (H toggles it).
     pub help: bool,
-    /// The status line (FPS, step time, control points, phases).
+    /// The status text (simulated time, step time, control points, each blob's state).
     pub status: bool,
 }
 
@@ -157,6 +165,9 @@ pub enum RenderError {
     /// A terrain shape this module cannot draw.
     #[error("terrain: {0}")]
     Terrain(String),
+    /// A headless frame, still or animation could not be written.
+    #[error("{0}")]
+    Output(String),
     /// The configuration file could not be read.
     #[error(transparent)]
     ConfigFile(#[from] crate::error::ConfigError),

@@ -63,6 +63,8 @@ pub struct SceneSetup {
     pub window_size: (u32, u32),
     /// The render mode, debug views and overlay text to start with.
     pub settings: ViewSettings,
+    /// What a headless run with no `--frames` renders: the whole demo.
+    pub demo: super::Demo,
     /// kiss3d's shadow maps (off by default: with the light high above, the lava's shadow
     /// hides under it, and a software renderer takes 2-3 times longer per frame).
     pub shadows: bool,
@@ -83,6 +85,7 @@ impl Default for SceneSetup {
             camera: CameraMode::Follow,
             window_size: (1024, 768),
             settings: ViewSettings::default(),
+            demo: super::Demo::default(),
             shadows: false,
         }
     }
@@ -227,8 +230,11 @@ pub struct FluidFrame<'a> {
     pub vertices: Cow<'a, [Vector]>,
     /// The FRF blob, once it slides.
     pub blob: Option<&'a Blob>,
-    /// The phase shown in the status line (`flying`, `sliding`, `at rest`, `frozen`).
+    /// The phase shown in the status text (`flying`, `sliding`, `at rest`, `frozen`).
     pub phase: &'static str,
+    /// How fast it moves, m/s: a flying body's speed, a sliding blob's mean control-point
+    /// speed (see [`mean_speed`](super::hud::mean_speed)).
+    pub speed: f32,
 }
 
 impl<'a> FluidFrame<'a> {
@@ -238,15 +244,17 @@ impl<'a> FluidFrame<'a> {
             vertices: Cow::Borrowed(blob.surface_vertices()),
             blob: Some(blob),
             phase: super::hud::fluid_phase(blob),
+            speed: super::hud::mean_speed(blob),
         }
     }
 
-    /// A blob in flight, drawn from its posed rest mesh `vertices`.
-    pub fn flying(vertices: Vec<Vector>) -> Self {
+    /// A blob in flight at `speed` m/s, drawn from its posed rest mesh `vertices`.
+    pub fn flying(vertices: Vec<Vector>, speed: f32) -> Self {
         Self {
             vertices: Cow::Owned(vertices),
             blob: None,
             phase: "flying",
+            speed,
         }
     }
 
@@ -533,16 +541,17 @@ impl SceneView {
             focus,
             &self.style,
         );
+        let mut status_height = 0.0;
         if self.settings.status {
             let mut s = status.clone();
-            s.fps = self.fps;
+            s.fps = (self.fps > 0.0).then_some(self.fps);
             if s.mode.is_empty() {
                 s.mode = self.settings.mode.name();
             }
-            self.hud.draw_status(window, &s, fluids);
+            status_height = self.hud.draw_status(window, &s, fluids);
         }
         if self.settings.help {
-            self.hud.draw_help(window);
+            self.hud.draw_help(window, status_height);
         }
     }
 
@@ -576,7 +585,8 @@ impl SceneView {
             .map(|t| now.duration_since(t).as_secs_f32())
             .unwrap_or(0.0);
         self.last_frame = Some(now);
-        if wall > 0.0 {
+        // Headless, the frame rate says nothing of the simulation: it is not shown.
+        if wall > 0.0 && !surface.is_headless() {
             let fps = 1.0 / wall;
             self.fps = if self.fps > 0.0 {
                 0.9 * self.fps + 0.1 * fps

@@ -6,7 +6,11 @@
 
 #[cfg(feature = "rapier")]
 mod args;
+#[cfg(feature = "rapier")]
+mod memory;
 mod pixels;
+#[cfg(feature = "rapier")]
+mod status;
 
 use frf::io::scene::Scene;
 use frf::render::{
@@ -319,6 +323,7 @@ fn a_flying_blob_is_drawn() {
         .expect("fluid view");
     let frames = fluid_frames(&blobs, &world);
     assert_eq!(frames[0].phase, "flying");
+    assert!(frames[0].speed > 1.0, "flying at {} m/s", frames[0].speed);
     assert!(frames[0].blob.is_none());
     let mut render = |view: &mut SceneView| {
         block_on(view.frame_fluids(&mut surface, &frames, &Status::default(), scene.dt));
