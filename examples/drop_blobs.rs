@@ -1,6 +1,7 @@
 //! Several lava blobs dropped at once onto a hilly heightfield: each flies as a rapier rigid
-//! body, lands, hands off to the FRF model and slides into the valleys, where they meet and
-//! stop.
+//! body, lands, hands off to the FRF model and slides down into the valleys. The valleys of
+//! summed waves are not level, so at 20 s the blobs still creep along them (0.25 to 2 m/s
+//! at their fastest points): this demo shows landing and sliding, not coming to rest.
 //!
 //! `cargo run --release --example drop_blobs [-- --seconds S]` prints one line per simulated
 //! second (phase, centroid, speed of each blob) for S s (default 20). With the `render`
