@@ -52,9 +52,13 @@ fn memory_stays_flat_over_a_headless_run() {
         eprintln!("no /proc/self/status: memory not checked");
         return;
     };
-    render_volcano(60);
+    // Each run on a thread of its own: kiss3d 0.47 keeps GPU objects in thread-locals that
+    // outlive its context, so a second surface on the same thread finds stale bind group
+    // layouts (wgpu-core: "Cannot get non-existent resource BindGroupLayoutId").
+    let on_a_thread = |frames| std::thread::spawn(move || render_volcano(frames)).join();
+    on_a_thread(60).expect("60 frames render");
     let after_60 = peak_kb().unwrap();
-    render_volcano(240);
+    on_a_thread(240).expect("240 frames render");
     let after_240 = peak_kb().unwrap();
     eprintln!("peak RSS: {start} kB at start, {after_60} kB after 60 frames, {after_240} kB after 240 more");
     assert!(
