@@ -339,6 +339,15 @@ fn run(a: &Args) -> Result<(), Fail> {
     }
     scene.params.validate().map_err(|e| format!("--set: {e}"))?;
     let (duration, dt, interval) = timing(a, &scene)?;
+    // The run's last frame ends at `total_steps * dt`: an OBJ asked for later would never be
+    // written, so it is refused before anything runs rather than skipped without a word.
+    let end = (duration / dt as f64).round() * dt as f64;
+    if let Some(late) = a.obj_at.iter().find(|t| **t > end + 1e-9) {
+        return Err(Fail::Usage(format!(
+            "--obj-at {late}: past the run's end at {end} s, it would never be written \
+             (raise --duration or drop that time)"
+        )));
+    }
     let mut blob = scene
         .blob()
         .map_err(|e| format!("{}: {e}", a.file.display()))?;

@@ -97,6 +97,50 @@ fn writes_sv_as_obj_at_chosen_times() {
     assert!(mean(&b) > mean(&a) + 0.05, "{} {}", mean(&a), mean(&b));
 }
 
+/// An OBJ asked for after the run's end would never be written: the runner refuses it up front
+/// (exit 2, naming the flag and the end time) instead of ending with fewer files than asked.
+#[test]
+fn obj_at_past_the_end_is_refused() {
+    let dir = crate::scratch("objs-late");
+    let d = dir.to_str().unwrap();
+    let out = frf_run(&[
+        "scenes/flat.scene",
+        "--duration",
+        "1",
+        "--obj-at",
+        "0.5,99",
+        "--obj-dir",
+        d,
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--obj-at 99") && err.contains("end at 1"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "nothing written"
+    );
+    // At the end exactly is written.
+    let ok = frf_run(&[
+        "scenes/flat.scene",
+        "--duration",
+        "1",
+        "--obj-at",
+        "1",
+        "--obj-dir",
+        d,
+    ]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+}
+
 /// `--set` and `--seed` change the model; `-v` logs to standard error.
 #[test]
 fn set_seed_and_verbose() {
