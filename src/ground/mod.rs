@@ -7,6 +7,7 @@
 //!
 //! Nothing here knows about blobs or models.
 
+mod below;
 mod planar;
 mod sampler;
 pub mod surface;

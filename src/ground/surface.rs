@@ -9,6 +9,7 @@ use crate::math::{Pose, Real, Rotation, Vector, UP};
 use parry3d::query::{Ray, RayCast};
 use parry3d::shape::{HeightField, SharedShape, TriMesh};
 
+pub use super::below::below_on_shape;
 use super::planar::{disc_margin, inradius};
 pub(crate) use super::planar::{may_be_planar, planar_on_shape};
 
@@ -48,6 +49,17 @@ pub trait SlidingSurface {
         None
     }
 
+    /// Where `point` leaves the ground if it is under the surface (inside a solid, below a
+    /// heightfield, behind a face): the nearest surface point and the unit normal that leads
+    /// out there. `None` if it is above the ground. The ground contract
+    /// ([`crate::model`]'s point motion) asks this of every point that ends a move in the air,
+    /// since a downward ray cast from under a steep face misses it. The default, `None`, is "not
+    /// known"; [`ParrySurface`] answers it with [`below_on_shape`].
+    fn below(&self, point: Vector) -> Option<SurfaceHit> {
+        let _ = point;
+        None
+    }
+
     /// A number that changes whenever the surface's shape or pose changes. Blobs cache what
     /// they sampled of the ground and sample again when this changes. A fixed terrain keeps
     /// the default, 0.
@@ -76,6 +88,9 @@ impl<S: SlidingSurface + ?Sized> SlidingSurface for &S {
     fn cast_down(&self, origin: Vector, max_dist: Real) -> Option<SurfaceHit> {
         (**self).cast_down(origin, max_dist)
     }
+    fn below(&self, point: Vector) -> Option<SurfaceHit> {
+        (**self).below(point)
+    }
     fn planar_below(&self, origin: Vector, max_dist: Real, radius: Real) -> Option<SurfaceHit> {
         (**self).planar_below(origin, max_dist, radius)
     }
@@ -90,6 +105,9 @@ impl<S: SlidingSurface + ?Sized> SlidingSurface for &S {
 impl<S: SlidingSurface + ?Sized> SlidingSurface for Box<S> {
     fn cast_down(&self, origin: Vector, max_dist: Real) -> Option<SurfaceHit> {
         (**self).cast_down(origin, max_dist)
+    }
+    fn below(&self, point: Vector) -> Option<SurfaceHit> {
+        (**self).below(point)
     }
     fn planar_below(&self, origin: Vector, max_dist: Real, radius: Real) -> Option<SurfaceHit> {
         (**self).planar_below(origin, max_dist, radius)
@@ -379,6 +397,10 @@ impl SlidingSurface for ParrySurface {
             &hit,
         )
         .then_some(hit)
+    }
+
+    fn below(&self, point: Vector) -> Option<SurfaceHit> {
+        below_on_shape(self.shape.as_ref(), &self.pose, point)
     }
 
     fn revision(&self) -> u64 {

@@ -13,8 +13,9 @@ use crate::params::FluidParams;
 
 /// How far outside an obstacle a point that met it is put back, m.
 const OBSTACLE_SKIN: Real = 1e-3;
-/// A rise this much above the climbable slope still counts as ground (surface noise), m.
-const CLIMB_TOLERANCE: Real = 0.01;
+/// A rise this much above the climbable slope, per metre of height, still counts as ground: the
+/// rounding of two f32 heights (a few ulps), not a step a point may climb.
+const CLIMB_ROUNDING: Real = 1e-6;
 /// Rays one [`Motion::fly`] or [`Motion::slide`] casts.
 pub(crate) const RAYS_PER_MOVE: u32 = 1;
 
@@ -41,8 +42,9 @@ pub(crate) enum Slide {
         direction: Vector,
     },
     /// Over an edge (no ground below the target, or a drop steeper than the climbable slope):
-    /// the point is at the target and in the air.
-    Edge,
+    /// the point leaves the ground at the target, as a [`Flight`] there would end (put back out
+    /// of the ground if the target is under it).
+    Edge(Flight),
 }
 
 /// The ground rules of one blob's points: its sampler's rays and its climbable slope.
@@ -50,6 +52,9 @@ pub(crate) struct Motion<'a> {
     sampler: &'a Sampler,
     /// The tangent of the steepest slope a point climbs (or drops down while on the ground).
     climb: Real,
+    /// The cosine of that slope: a surface whose normal has at least this upward part is a
+    /// floor a point lands on; a steeper one is a wall it is put back out of.
+    floor: Real,
 }
 
 impl<'a> Motion<'a> {
@@ -58,6 +63,7 @@ impl<'a> Motion<'a> {
         Self {
             sampler,
             climb: params.max_climb_slope.to_radians().tan().min(1e6),
+            floor: params.max_climb_slope.to_radians().cos().max(0.0),
         }
     }
 
@@ -82,9 +88,29 @@ impl<'a> Motion<'a> {
                 velocity: vel - hit.normal * vel.dot(hit.normal),
                 landed: Some(hit.normal),
             },
+            None => self.in_air(surface, target, vel),
+        }
+    }
+
+    /// A point that ends a move at `p` with velocity `vel`, off the ground: in the air there,
+    /// unless `p` is under the ground (a move across a steep face, which the downward ray cast
+    /// from under it misses). Then it leaves the ground by the nearest way: onto a floor it
+    /// lands on, or out of a wall, a skin off it, with its velocity into the wall taken.
+    fn in_air<S: SlidingSurface + ?Sized>(&self, surface: &S, p: Vector, vel: Vector) -> Flight {
+        match surface.below(p) {
             None => Flight {
-                point: target,
+                point: p,
                 velocity: vel,
+                landed: None,
+            },
+            Some(out) if out.normal.y >= self.floor => Flight {
+                point: out.point,
+                velocity: vel - out.normal * vel.dot(out.normal),
+                landed: Some(out.normal),
+            },
+            Some(out) => Flight {
+                point: out.point + out.normal * OBSTACLE_SKIN,
+                velocity: vel - out.normal * vel.dot(out.normal).min(0.0),
                 landed: None,
             },
         }
@@ -104,16 +130,19 @@ impl<'a> Motion<'a> {
     }
 
     /// A point on the ground at `from` moved towards `target` (already stopped at any
-    /// obstacle): onto the ground below the target, against a wall, or over an edge.
+    /// obstacle) with velocity `vel`: onto the ground below the target, against a wall, or over
+    /// an edge. The climb is judged by angle: a rise (or a drop) steeper than the climbable
+    /// slope over the move's horizontal run, whatever the run.
     pub fn slide<S: SlidingSurface + ?Sized>(
         &self,
         surface: &S,
         from: Vector,
         target: Vector,
+        vel: Vector,
     ) -> Slide {
         let ground = self.sampler.project(surface, target);
         let run = Vector::new(target.x - from.x, 0.0, target.z - from.z).length();
-        let reach = self.climb * run + CLIMB_TOLERANCE;
+        let reach = self.climb * run + CLIMB_ROUNDING * (1.0 + from.y.abs());
         // A drop steeper than the climbable slope is an edge: the point leaves the ground there
         // and falls, rather than snapping down.
         let edge = ground.is_some_and(|hit| from.y - hit.point.y > reach);
@@ -123,7 +152,7 @@ impl<'a> Motion<'a> {
                     .normalize_or_zero(),
             },
             Some(hit) => Slide::Onto(hit),
-            None => Slide::Edge,
+            None => Slide::Edge(self.in_air(surface, target, vel)),
         }
     }
 }

@@ -387,7 +387,7 @@ fn move_points<S: SlidingSurface + ?Sized>(
             target = outside;
         }
         rays += RAYS_PER_MOVE as usize;
-        match motion.slide(surface, from, target) {
+        match motion.slide(surface, from, target, vel) {
             Slide::Wall { direction } => {
                 // The point stays, and loses its momentum into the wall.
                 blob.velocities[i] = motion::without_into(mom, direction);
@@ -398,11 +398,14 @@ fn move_points<S: SlidingSurface + ?Sized>(
                 blob.points[i] = hit.point;
                 st.normals[i] = hit.normal;
             }
-            Slide::Edge => {
+            Slide::Edge(f) => {
                 // Over an edge: it falls with the velocity it left with.
-                blob.points[i] = target;
-                blob.supported[i] = false;
-                mom = vel;
+                blob.points[i] = f.point;
+                blob.supported[i] = f.landed.is_some();
+                if let Some(nrm) = f.landed {
+                    st.normals[i] = nrm;
+                }
+                mom = f.velocity;
             }
         }
         blob.velocities[i] = mom;

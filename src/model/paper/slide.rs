@@ -129,7 +129,7 @@ pub(crate) fn slide_point<S: SlidingSurface + ?Sized>(
         return out;
     }
     out.rays = RAYS_PER_MOVE;
-    match c.motion.slide(surface, from, target) {
+    match c.motion.slide(surface, from, target, vel) {
         Slide::Wall { direction } => {
             // The point stays, and loses its velocity into the wall.
             out.velocity = motion::without_into(vel, direction);
@@ -143,10 +143,12 @@ pub(crate) fn slide_point<S: SlidingSurface + ?Sized>(
             out.point = hit.point;
             out.normal = Some(hit.normal);
         }
-        Slide::Edge => {
+        Slide::Edge(f) => {
             // Over an edge: the point leaves the ground and falls.
-            out.point = target;
-            out.supported = false;
+            out.point = f.point;
+            vel = f.velocity;
+            out.supported = f.landed.is_some();
+            out.normal = f.landed;
         }
     }
     out.velocity = vel;

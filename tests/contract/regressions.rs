@@ -1,0 +1,1 @@
+//! One test per fault the contract closed, named for what broke.
