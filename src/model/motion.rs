@@ -5,6 +5,31 @@
 //! wall or pushes a prop is its own physics (the paper's adhesion, the calibrated model's layer
 //! momentum), so [`Motion`] says where the point goes and why, and the model writes the
 //! velocity. Every ray a move casts is counted by the caller from [`RAYS_PER_MOVE`].
+//!
+//! # The ground contract
+//!
+//! Both models move every point through here, every sub-step, so these hold for every point of
+//! every blob at any step size:
+//!
+//! - **No point ends under the ground.** A point that lands is put on the surface a downward
+//!   ray finds; a point that ends a move in the air (a flight, or a slide over an edge) is
+//!   asked of the surface itself ([`SlidingSurface::below`]: a heightfield's height, the back
+//!   of a TriMesh's face above it, parry's containment for other shapes), since a ray cast from
+//!   under a steep face misses it. Under the ground, it leaves by the nearest way: onto a floor
+//!   no steeper than `max_climb_slope` it lands on, or out of a steeper face, 1 mm off it, with
+//!   its velocity into the face taken. Only the final position is asked, one lookup for a
+//!   heightfield, one upward ray (and a projection if inside) for a TriMesh. A surface that
+//!   does not answer `below` (the trait's default) keeps only the downward ray's guarantee.
+//! - **No point on the ground climbs a rise steeper than `max_climb_slope`**, nor snaps down a
+//!   drop steeper than it (it leaves the ground there). The check is by angle: the rise over
+//!   the move's horizontal run, whatever the run, with a slack of 1e-6 m per metre of height
+//!   for the rounding of two f32 heights.
+//! - **Speed.** The moves add no speed of their own: landing and meeting a face only remove
+//!   the velocity's part into the ground. So a point is as fast as free fall from the highest
+//!   point of the blob's start and the ground, `sqrt(v0^2 + 2 g (y_max - y))`, allows, plus what
+//!   the model's own forces give (the paper's repulsion spreads a blob on flat ground). This
+//!   bound is checked, not enforced: `tests/contract` measures it over generated scenes (the
+//!   fastest point at 0.99 of it).
 
 use crate::ground::surface::{ObstacleHit, SlidingSurface, SurfaceHit};
 use crate::ground::Sampler;
@@ -68,8 +93,9 @@ impl<'a> Motion<'a> {
     }
 
     /// A point in the air at `from` with `velocity`: ballistic under `gravity` over `h` s,
-    /// landing on the first surface below the fall, where the velocity's part into the
-    /// ground is absorbed (the impact) and its part along it kept.
+    /// landing on the first floor below the fall (no steeper than the climbable slope), where
+    /// the velocity's part into the ground is absorbed (the impact) and its part along it
+    /// kept; put back out of a steeper face it ends behind.
     pub fn fly<S: SlidingSurface + ?Sized>(
         &self,
         surface: &S,
@@ -83,6 +109,10 @@ impl<'a> Motion<'a> {
         let top = from.y.max(target.y) + 1e-3;
         let origin = Vector::new(target.x, top, target.z);
         match surface.cast_down(origin, top - target.y + 1e-3) {
+            // A face steeper than the climbable slope is a wall, not a floor: the target is
+            // behind it, and leaves it sideways (a point landed on a wall would be driven
+            // along it into the floor below, at a speed no fall gave it).
+            Some(hit) if hit.normal.y < self.floor => self.in_air(surface, target, vel),
             Some(hit) => Flight {
                 point: hit.point,
                 velocity: vel - hit.normal * vel.dot(hit.normal),
@@ -108,11 +138,21 @@ impl<'a> Motion<'a> {
                 velocity: vel - out.normal * vel.dot(out.normal),
                 landed: Some(out.normal),
             },
-            Some(out) => Flight {
-                point: out.point + out.normal * OBSTACLE_SKIN,
-                velocity: vel - out.normal * vel.dot(out.normal).min(0.0),
-                landed: None,
-            },
+            Some(out) => {
+                // A skin off the face, unless that is under the ground again (in a concave
+                // corner the way out of one face leads into the other): then on the face.
+                let off = out.point + out.normal * OBSTACLE_SKIN;
+                let point = if surface.below(off).is_some() {
+                    out.point
+                } else {
+                    off
+                };
+                Flight {
+                    point,
+                    velocity: vel - out.normal * vel.dot(out.normal).min(0.0),
+                    landed: None,
+                }
+            }
         }
     }
 
@@ -143,17 +183,23 @@ impl<'a> Motion<'a> {
         let ground = self.sampler.project(surface, target);
         let run = Vector::new(target.x - from.x, 0.0, target.z - from.z).length();
         let reach = self.climb * run + CLIMB_ROUNDING * (1.0 + from.y.abs());
-        // A drop steeper than the climbable slope is an edge: the point leaves the ground there
-        // and falls, rather than snapping down.
-        let edge = ground.is_some_and(|hit| from.y - hit.point.y > reach);
-        match ground.filter(|_| !edge) {
-            Some(hit) if hit.point.y - from.y > reach => Slide::Wall {
+        let Some(hit) = ground else {
+            return Slide::Edge(self.in_air(surface, target, vel));
+        };
+        if hit.point.y - from.y > reach {
+            return Slide::Wall {
                 direction: Vector::new(target.x - from.x, 0.0, target.z - from.z)
                     .normalize_or_zero(),
-            },
-            Some(hit) => Slide::Onto(hit),
-            None => Slide::Edge(self.in_air(surface, target, vel)),
+            };
         }
+        // A drop steeper than the climbable slope is an edge: the point leaves the ground there
+        // and falls, rather than snapping down. So is ground steeper than that slope met
+        // without a rise (the ray below a target at a wall's foot meets the wall's face): a
+        // point is not held on a wall.
+        if from.y - hit.point.y > reach || hit.normal.y < self.floor {
+            return Slide::Edge(self.in_air(surface, target, vel));
+        }
+        Slide::Onto(hit)
     }
 }
 
