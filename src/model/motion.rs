@@ -41,6 +41,9 @@ const OBSTACLE_SKIN: Real = 1e-3;
 /// A rise this much above the climbable slope, per metre of height, still counts as ground: the
 /// rounding of two f32 heights (a few ulps), not a step a point may climb.
 const CLIMB_ROUNDING: Real = 1e-6;
+/// How far a floor's normal may fall short of the climbable slope's cosine and still be a
+/// floor: the rounding of an f32 unit normal (about 0.001 degrees at 60).
+const FLOOR_ROUNDING: Real = 1e-5;
 /// Rays one [`Motion::fly`] or [`Motion::slide`] casts.
 pub(crate) const RAYS_PER_MOVE: u32 = 1;
 
@@ -88,7 +91,8 @@ impl<'a> Motion<'a> {
         Self {
             sampler,
             climb: params.max_climb_slope.to_radians().tan().min(1e6),
-            floor: params.max_climb_slope.to_radians().cos().max(0.0),
+            // Less the rounding of a unit normal: ground at the climbable slope is a floor.
+            floor: (params.max_climb_slope.to_radians().cos() - FLOOR_ROUNDING).max(0.0),
         }
     }
 
