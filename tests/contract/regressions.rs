@@ -160,3 +160,51 @@ fn honey_in_pit_never_beats_free_fall() {
     assert!(worst <= 1.0, "a point at {worst} times the free-fall bound");
     assert!(last < 0.2, "still at {last} m/s after 30 s");
 }
+
+/// The volume SV encloses over SC, as a fraction of the rest volume, on a V-valley of slope
+/// `slope` (y = slope |x|), the blob dropped on one flank: the lowest and the last over `seconds`.
+fn valley_volume(params: FluidParams, slope: Real, seconds: Real) -> (Real, Real) {
+    let valley = move |x: Real, _z: Real| slope * x.abs();
+    let ground = ParrySurface::heightfield(
+        terrain::heightfield_from_fn(12.0, 12.0, 241, 241, valley).expect("valley"),
+    );
+    let mut blob = BlobBuilder::new(seed_rest())
+        .params(params)
+        .position(Vector::new(-1.0, 5.0, 0.0))
+        .build(&ground)
+        .expect("blob");
+    let rest = blob.rest().volume();
+    let mut lowest = Real::INFINITY;
+    run(&mut blob, &ground, seconds, 1.0 / 60.0, |b| {
+        lowest = lowest.min(b.volume() / rest);
+    });
+    (lowest, blob.volume() / rest)
+}
+
+/// A blob in a V-shaped valley keeps the volume within the stated 1 % of its rest volume, both
+/// models, on flanks of 0.3, 0.6 and 1.0 (17 to 45 degrees).
+///
+/// FAILS, not fixed by the contract (ignored so the binary stays green; run with
+/// `--ignored`): measured lowest / last ratios over 6 s, paper model 0.707 / 0.707 (slope
+/// 0.3), 0.196 / 0.204 (0.6), 0.095 / 0.098 (1.0); calibrated honey 1.000, 1.000, and
+/// 0.118 / 0.840 on slope 1.0. The paper model's loss grows with the valley's angle, which
+/// points at SV being built along normals that face each other across the valley floor, so
+/// the two flanks' SV cross and the enclosed volume folds; not yet confirmed.
+#[test]
+#[ignore = "the V-valley volume loss is not fixed yet (see the doc comment)"]
+fn v_valley_keeps_volume() {
+    let mut worst: Real = 1.0;
+    for (name, params) in [
+        ("paper", FluidParams::default()),
+        ("honey", FluidParams::preset(Material::Honey)),
+    ] {
+        for slope in [0.3, 0.6, 1.0] {
+            let (lowest, last) = valley_volume(params.clone(), slope, 6.0);
+            eprintln!(
+                "valley {name} slope {slope}: volume lowest {lowest:.3}, last {last:.3} of rest"
+            );
+            worst = worst.min(lowest);
+        }
+    }
+    assert!(worst > 0.99, "volume down to {worst} of the rest volume");
+}
