@@ -51,10 +51,10 @@ pub trait SlidingSurface {
 
     /// Where `point` leaves the ground if it is under the surface (inside a solid, below a
     /// heightfield, behind a face): the nearest surface point and the unit normal that leads
-    /// out there. `None` if it is above the ground. The ground contract
-    /// ([`crate::model`]'s point motion) asks this of every point that ends a move in the air,
-    /// since a downward ray cast from under a steep face misses it. The default, `None`, is "not
-    /// known"; [`ParrySurface`] answers it with [`below_on_shape`].
+    /// out there. `None` if it is above the ground. The ground contract (the models' point
+    /// motion) asks this of every point that ends a move in the air, since a downward ray cast
+    /// from under a steep face misses it. The default, `None`, is "not known";
+    /// [`ParrySurface`] answers it with [`below_on_shape`].
     fn below(&self, point: Vector) -> Option<SurfaceHit> {
         let _ = point;
         None
