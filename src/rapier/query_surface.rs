@@ -14,6 +14,9 @@ use rapier3d::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier3d::parry::shape::Shape;
 use rapier3d::prelude::{ColliderHandle, QueryPipeline, Ray};
 
+/// How far above a point the ground is looked for when asking whether the point is under it,
+/// m (a heightfield's box ends at its lowest cell; a point may be far under it).
+const BELOW_REACH: Real = 1.0e4;
 /// How high above the ground a point looks for obstacles, m: below it, the ground's own bumps
 /// would count as obstacles.
 const OBSTACLE_LIFT: Real = 0.05;
@@ -480,6 +483,38 @@ impl SlidingSurface for QuerySurface<'_> {
         }
         let hit = self.cast_down(origin, max_dist)?;
         crate::surface::planar_on_shape(shape, &pose, origin, max_dist, radius, &hit).then_some(hit)
+    }
+
+    fn below(&self, point: Vector) -> Option<SurfaceHit> {
+        // The ground colliders over the point (a point may be under a heightfield far below
+        // its box): each shape says whether the point is inside or under it, and the nearest
+        // way out wins (ties by collider handle, so the answer does not hang on the tree's
+        // order). Asked only of points that end a move in the air.
+        if !crate::math::is_finite(point) {
+            return None;
+        }
+        let q = self.ground;
+        let column = Aabb::new(
+            point - Vector::splat(RAY_BOX_SLACK),
+            point + UP * BELOW_REACH,
+        );
+        let mut best: Option<(Real, u64, SurfaceHit)> = None;
+        for leaf in q.bvh.leaves(|node| node.aabb().intersects(&column)) {
+            let Some((co, h)) = q.colliders.get_unknown_gen(leaf) else {
+                continue;
+            };
+            if !q.filter.test(q.bodies, h, co) {
+                continue;
+            }
+            let Some(hit) = crate::surface::below_on_shape(co.shape(), co.position(), point) else {
+                continue;
+            };
+            let key = ((hit.point - point).length_squared(), collider_id(h));
+            if best.as_ref().is_none_or(|b| key < (b.0, b.1)) {
+                best = Some((key.0, key.1, hit));
+            }
+        }
+        best.map(|b| b.2)
     }
 
     fn obstacle(&self, from: Vector, to: Vector) -> Option<ObstacleHit> {
