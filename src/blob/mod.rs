@@ -5,6 +5,7 @@ mod builder;
 mod model_state;
 mod rest_mesh;
 pub mod rest_shape;
+pub(crate) mod volume;
 
 pub use builder::{BlobBuilder, MIN_PAPER_RADIUS};
 pub(crate) use model_state::ModelState;

@@ -142,8 +142,8 @@ impl RestShape {
 
         let offsets: Vec<Vector> = thickness.iter().map(|&t| t * UP).collect();
         let poly =
-            crate::model::volume::thickness_polynomial(&base, &offsets, &triangles, &boundary);
-        let volume = crate::model::volume::eval(&poly, 1.0) as Real;
+            crate::blob::volume::thickness_polynomial(&base, &offsets, &triangles, &boundary);
+        let volume = crate::blob::volume::eval(&poly, 1.0) as Real;
         Ok(Self {
             vertices,
             base,

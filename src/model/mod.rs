@@ -14,7 +14,8 @@
 //! - `motion.rs`: how one point meets the ground (flying, landing, walls, obstacles, edges);
 //! - `stats.rs`: [`StepStats`] and the pushes on obstacles ([`ObstacleImpulse`]);
 //! - `exec.rs`: the per-point stages serially or on rayon's threads, with the same bits;
-//! - `volume.rs`: the volume between SV and SC, and the thickness scale that keeps it.
+//! - the volume between SV and SC and the thickness scale that keeps it are the blob's
+//!   geometry (`blob/volume.rs`), used by both models.
 //!
 //! A model implements the crate-internal `Model` trait: `advance` moves an awake, active
 //! blob over one frame; `recover` rebuilds SV after the pipeline put back the state from
@@ -25,7 +26,6 @@ pub(crate) mod exec;
 pub(crate) mod motion;
 pub mod paper;
 pub(crate) mod stats;
-pub(crate) mod volume;
 
 pub use stats::{ObstacleImpulse, StepStats};
 

@@ -129,10 +129,12 @@ fn the_whole_demo_is_one_animation_and_a_few_stills() {
     );
     let mut blobs = BlobSet::new();
     let rest = Arc::new(frf::RestShape::cap(1.0, 0.5, 5, 80).unwrap());
-    blobs.insert(
-        FluidBlobBuilder::new(rest).translation(Vector::new(0.0, 2.0, 0.0)),
-        &mut world,
-    );
+    blobs
+        .insert(
+            FluidBlobBuilder::new(rest).translation(Vector::new(0.0, 2.0, 0.0)),
+            &mut world,
+        )
+        .expect("a valid blob");
     let mut sim = RapierSim::new(world, blobs);
     let mut args = parse(&["--headless", "--size", "160x120"]).unwrap();
     args.out = std::env::temp_dir().join(format!("frf-render-demo-{}", std::process::id()));

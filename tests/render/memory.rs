@@ -20,7 +20,9 @@ fn render_volcano(frames: usize) {
     let setup = SceneSetup::from_config(&config, &scene).expect("render setup");
     let (mut world, _ground) = scene.rapier_world();
     let mut blobs = BlobSet::new();
-    blobs.insert(scene.thrown_blob(), &mut world);
+    blobs
+        .insert(scene.thrown_blob(), &mut world)
+        .expect("the scene's blob");
     let mut sim = RapierSim::new(world, blobs);
     let out = std::env::temp_dir().join(format!("frf-render-memory-{}", std::process::id()));
     let frames = frames.to_string();

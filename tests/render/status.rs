@@ -12,7 +12,9 @@ fn volcano() -> (Scene, rapier3d::prelude::PhysicsWorld, BlobSet) {
     let scene = Scene::from_config(&crate::data("config.txt")).expect("Data/config.txt loads");
     let (mut world, _ground) = scene.rapier_world();
     let mut blobs = BlobSet::new();
-    blobs.insert(scene.thrown_blob(), &mut world);
+    blobs
+        .insert(scene.thrown_blob(), &mut world)
+        .expect("the scene's blob");
     (scene, world, blobs)
 }
 

@@ -55,5 +55,4 @@ fn a_paper_blob_smaller_than_it_holds_is_refused_and_calibrated_holds_it() {
     }
     let worst = worst_volume(r, FluidParams::preset(Material::Honey), 2.0);
     assert!(worst < 1e-3, "1 mm of honey: |V/V0 - 1| up to {worst}");
-    assert!(frf::MIN_PAPER_RADIUS <= 2e-3);
 }

@@ -433,13 +433,13 @@ pub(super) fn rebuild_surface(blob: &mut Blob, st: &CalibratedState) {
         offsets[i] = nrm * h;
     }
     let scale = if blob.params.volume_correction {
-        let poly = crate::model::volume::thickness_polynomial(
+        let poly = crate::blob::volume::thickness_polynomial(
             &blob.points,
             &offsets,
             blob.rest.triangles(),
             blob.rest.boundary(),
         );
-        crate::model::volume::solve_scale(
+        crate::blob::volume::solve_scale(
             &poly,
             st.volume() as f64,
             blob.thickness_scale as f64,
@@ -454,7 +454,7 @@ pub(super) fn rebuild_surface(blob: &mut Blob, st: &CalibratedState) {
         *v = *q + *v * scale;
     }
     blob.surface_vertices = offsets;
-    let (volume, centroid) = crate::model::volume::volume_and_centroid(
+    let (volume, centroid) = crate::blob::volume::volume_and_centroid(
         &blob.points,
         &blob.surface_vertices,
         blob.rest.triangles(),

@@ -232,7 +232,7 @@ pub(crate) fn rebuild<E: Exec<()>>(blob: &mut Blob, scratch: &mut RebuildScratch
     let m = m.scaled();
     let p = &blob.params;
     let scale = if p.volume_correction {
-        crate::model::volume::solve_scale(
+        crate::blob::volume::solve_scale(
             &m.vol,
             blob.rest.volume() as f64,
             blob.thickness_scale as f64,
@@ -264,7 +264,7 @@ pub(crate) fn rebuild<E: Exec<()>>(blob: &mut Blob, scratch: &mut RebuildScratch
         }
     }
     let c = scale as f64;
-    let volume = crate::model::volume::eval(&m.vol, c);
+    let volume = crate::blob::volume::eval(&m.vol, c);
     let mut moment = [0.0f64; 3];
     for mk in m.mom.iter().rev() {
         for j in 0..3 {
@@ -313,7 +313,7 @@ mod tests {
         for _ in 0..90 {
             pipe.step(&mut blob, &ground, Vector::new(0.0, -9.81, 0.0), 1.0 / 60.0);
         }
-        let (v, c) = crate::model::volume::volume_and_centroid(
+        let (v, c) = crate::blob::volume::volume_and_centroid(
             &blob.points,
             &blob.surface_vertices,
             blob.rest.triangles(),
@@ -329,7 +329,7 @@ mod tests {
             "{:?} {c:?}",
             blob.centroid()
         );
-        let poly = crate::model::volume::thickness_polynomial(
+        let poly = crate::blob::volume::thickness_polynomial(
             &blob.points,
             &blob
                 .surface_vertices
@@ -340,7 +340,7 @@ mod tests {
             blob.rest.triangles(),
             blob.rest.boundary(),
         );
-        assert!((crate::model::volume::eval(&poly, 1.0) / v as f64 - 1.0).abs() < 1e-5);
+        assert!((crate::blob::volume::eval(&poly, 1.0) / v as f64 - 1.0).abs() < 1e-5);
     }
     /// With a finer SV driven by coarser control points, the one-pass volume and centroid are
     /// the direct sums over the fine SV, its interpolated base and the skirt on its rim; and a
@@ -359,7 +359,7 @@ mod tests {
         for _ in 0..90 {
             pipe.step(&mut blob, &ground, Vector::new(0.0, -9.81, 0.0), 1.0 / 60.0);
         }
-        let (v, c) = crate::model::volume::volume_and_centroid(
+        let (v, c) = crate::blob::volume::volume_and_centroid(
             blob.surface_base(),
             &blob.surface_vertices,
             rest.surface_triangles(),
