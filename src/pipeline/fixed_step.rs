@@ -9,7 +9,7 @@ use crate::math::Real;
 /// a slow frame never snowballs. [`FixedStep::alpha`] says how far real time has run past the
 /// last step, to blend what is drawn between the last two states.
 ///
-/// (Without it, [`FrfPipeline::step`] takes any `dt` and cuts it into sub-steps of at most
+/// (Without it, [`FrfPipeline::step`](super::FrfPipeline::step) takes any `dt` and cuts it into sub-steps of at most
 /// `max_substep` itself; the accumulator is for scenes whose rapier world wants a fixed dt.)
 ///
 /// ```

@@ -1,6 +1,6 @@
 //! Windowed or headless: [`Surface`], a window or a kiss3d [`OffscreenSurface`] whose frames a
 //! [`Recorder`] writes (PNG stills and a GIF animation). The command line that chooses is
-//! [`RenderArgs`](super::args::RenderArgs).
+//! [`super::args::RenderArgs`].
 //!
 //! Without a display (no `DISPLAY` nor `WAYLAND_DISPLAY`) and without `--headless`, or when
 //! a display is set but no window can be opened on it (a dead X server, an Xvfb without GL,

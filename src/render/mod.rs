@@ -14,7 +14,7 @@
 //! - [`args`]: the command line (`--headless`, `--frames N --out DIR`, render mode and debug
 //!   toggles, `--set`) and what a headless run renders ([`Demo`]: by default the whole demo);
 //! - [`headless`]: [`Surface`], a window or an off-screen surface (no display needed) whose
-//!   frames a [`recording::Recorder`] writes as PNG stills and a GIF animation;
+//!   frames a [`Recorder`](crate::render::Recorder) writes as PNG stills and a GIF animation;
 //!
 //! - [`app`] (with the `rapier` feature): a rapier scene with blobs, flying or sliding, and
 //!   its props, in a window or headless: the loop the rapier examples share.
