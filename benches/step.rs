@@ -21,19 +21,11 @@ use frf::*;
 use std::sync::Arc;
 use std::time::Instant;
 
+mod common;
+use common::*;
+
 const G: Vector = Vector::new(0.0, -9.81, 0.0);
 const DT: Real = 1.0 / 60.0;
-
-fn median(v: &[f64]) -> f64 {
-    let mut v = v.to_vec();
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    match n {
-        0 => f64::NAN,
-        _ if n % 2 == 1 => v[n / 2],
-        _ => 0.5 * (v[n / 2 - 1] + v[n / 2]),
-    }
-}
 
 /// The configurations of the speed/accuracy knobs on the seed blob.
 fn config(name: &str) -> FluidParams {
@@ -52,149 +44,18 @@ fn config(name: &str) -> FluidParams {
     }
 }
 
-/// This thread's CPU time so far, ns (`CLOCK_THREAD_CPUTIME_ID`): unlike wall time it does not
-/// count the time other processes held the core.
-fn cpu_ns() -> Option<u64> {
-    let mut t = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: clock_gettime only writes the timespec it is given.
-    let ok = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0;
-    ok.then(|| t.tv_sec as u64 * 1_000_000_000 + t.tv_nsec as u64)
-}
-
-/// The whole process's CPU time so far (every thread), ns.
-fn process_cpu_ns() -> Option<u64> {
-    let mut t = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: clock_gettime only writes the timespec it is given.
-    let ok = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut t) } == 0;
-    ok.then(|| t.tv_sec as u64 * 1_000_000_000 + t.tv_nsec as u64)
-}
-
-struct Timed {
-    /// Median wall time per step, microseconds, of the quietest batch.
-    median_us: f64,
-    /// Mean CPU time of this thread per step, microseconds, over all batches (the serial cost
-    /// on a busy machine; meaningless for the parallel runs, whose work is on other threads).
-    cpu_us: f64,
-    /// Mean CPU time of every thread per step over mean wall time per step: how many cores the
-    /// step kept busy.
-    cores: f64,
-    /// The same batch's per-stage medians: sampling, repulsion, slide, rebuild.
-    stages: [f64; 4],
-    rays: usize,
-}
-
-/// Times `steps` steps of `step` after `warm` unmeasured ones, in `batches` batches each made
-/// fresh by `make`; keeps the batch with the smallest median.
-fn time_batches<T>(
-    batches: usize,
-    warm: usize,
-    steps: usize,
-    make: impl Fn() -> T,
-    mut step: impl FnMut(&mut T) -> StepStats,
-) -> Timed {
-    let mut best: Option<Timed> = None;
-    let (mut cpu, mut counted) = (0u64, 0usize);
-    let (mut all_cpu, mut all_wall) = (0u64, 0f64);
-    for _ in 0..batches {
-        let mut state = make();
-        for _ in 0..warm {
-            step(&mut state);
-        }
-        let c0 = cpu_ns();
-        let p0 = process_cpu_ns();
-        let w0 = Instant::now();
-        let (mut tot, mut st) = (Vec::new(), [vec![], vec![], vec![], vec![]]);
-        let mut rays = 0;
-        for _ in 0..steps {
-            let t = Instant::now();
-            let s = step(&mut state);
-            tot.push(t.elapsed().as_secs_f64() * 1e6);
-            for (v, x) in
-                st.iter_mut()
-                    .zip([s.sampling_us, s.repulsion_us, s.slide_us, s.rebuild_us])
-            {
-                v.push(x);
-            }
-            rays = s.rays;
-        }
-        if let (Some(a), Some(b)) = (c0, cpu_ns()) {
-            cpu += b - a;
-            counted += steps;
-        }
-        if let (Some(a), Some(b)) = (p0, process_cpu_ns()) {
-            all_cpu += b - a;
-            all_wall += w0.elapsed().as_secs_f64() * 1e9;
-        }
-        let m = median(&tot);
-        if best.as_ref().is_none_or(|b| m < b.median_us) {
-            best = Some(Timed {
-                median_us: m,
-                cpu_us: 0.0,
-                cores: 0.0,
-                stages: [
-                    median(&st[0]),
-                    median(&st[1]),
-                    median(&st[2]),
-                    median(&st[3]),
-                ],
-                rays,
-            });
-        }
-    }
-    let mut best = best.expect("at least one batch");
-    best.cores = all_cpu as f64 / all_wall.max(1.0);
-    best.cpu_us = if counted > 0 {
-        cpu as f64 / 1000.0 / counted as f64
-    } else {
-        f64::NAN
-    };
-    best
-}
-
-struct Verdict {
-    what: String,
-    measured: f64,
-    limit: f64,
-    unit: &'static str,
-    why: &'static str,
-}
-
-fn judge(v: &Verdict) -> String {
-    if v.measured <= v.limit {
-        format!(
-            "MET     {}: {:.3} {} <= {} {}",
-            v.what, v.measured, v.unit, v.limit, v.unit
-        )
-    } else {
-        format!(
-            "MISSED  {}: {:.3} {} > {} {} (by {:.0} %): {}",
-            v.what,
-            v.measured,
-            v.unit,
-            v.limit,
-            v.unit,
-            100.0 * (v.measured / v.limit - 1.0),
-            v.why
-        )
-    }
-}
-
 fn seed_rest() -> Arc<RestShape> {
     Arc::new(RestShape::cap(1.0, 0.5, 7, 201).expect("seed cap"))
 }
 
 /// Part 1: the seed blob, sliding down 30 degrees (every point moving every step).
 fn seed_part(quick: bool, verdicts: &mut Vec<Verdict>) {
-    println!("\n## The seed blob (201 points) sliding down a 30-degree heightfield, per step");
+    println!(
+        "\n## The seed blob (201 points) sliding down a bumpy 30-degree heightfield, per step"
+    );
     println!("| configuration | median us/step | CPU us/step (mean) | sampling | repulsion | slide | rebuild | rays/step | ms per simulated s |");
     println!("|---|---|---|---|---|---|---|---|---|");
-    let ground = ParrySurface::heightfield(terrain::incline(60.0, 30.0, 0.0).unwrap());
+    let ground = ParrySurface::heightfield(bumpy_incline(60.0));
     let (batches, steps) = if quick { (1, 10) } else { (7, 400) };
     for name in ["grid+ray", "grid+ring", "pairs+ring", "seed"] {
         let t = time_batches(
@@ -247,19 +108,7 @@ fn seed_part(quick: bool, verdicts: &mut Vec<Verdict>) {
 /// step, so every step pays for every point.
 fn incline_for(n: usize) -> ParrySurface {
     let side = (6.0 * (n as Real / 201.0).sqrt()).max(30.0) + 30.0;
-    ParrySurface::heightfield(terrain::incline(side, 30.0, 0.0).unwrap())
-}
-
-/// One blob of `n` points at the seed's point density (radius sqrt(n/201) m).
-fn one_blob(n: usize, params: &FluidParams, ground: &ParrySurface) -> Vec<Blob> {
-    let s = (n as Real / 201.0).sqrt();
-    let rings = ((7.0 * s).round() as usize).max(2);
-    let rest = Arc::new(RestShape::cap(s, 0.5 * s.sqrt(), rings, n).expect("cap"));
-    vec![BlobBuilder::new(rest)
-        .params(params.clone())
-        .position(Vector::new(0.0, 100.0, 0.0))
-        .build(ground)
-        .unwrap()]
+    ParrySurface::heightfield(bumpy_incline(side))
 }
 
 /// `n / 200` blobs of 200 points, 4 m apart on a square grid (201 points: one seed blob).
