@@ -1,6 +1,13 @@
-//! The side by side with salva3d 0.11 (dimforge's SPH on the same rapier 0.36): the same 1 m^3
+//! The side by side with salva3d 0.11 (dimforge's SPH on the same rapier 0.36): the same
 //! lava-like drop on flat ground and down 30 degrees, FRF through `frf::rapier` and salva's
-//! DFSPH at a comparable surface resolution, in this same process.
+//! DFSPH at a matched surface resolution, in this same process, on a ground sized to the scene.
+//!
+//! What is compared, and why so: salva samples its boundary over every cell of the collider it
+//! is coupled to, so an oversized ground box measures that scan rather than the fluid (an
+//! 80 m x 30 m box cost it 12 times more on flat ground and 75 times more at 30 degrees than a
+//! 10 m one); XSPH is velocity smoothing, not viscosity; salva's viscous setting (DFSPH's
+//! viscosity) needs its own, shorter time step and a particle mass it survives. So every salva
+//! row says its viscosity, density and step, and the ratios say which rows they divide.
 
 use crate::measure::cpu_s;
 use crate::scenes::seed_rest;
@@ -17,14 +24,18 @@ use std::time::Instant;
 
 pub type SVec = salva3d::math::Vector<f32>;
 
-/// The ground: a fixed box whose top face passes through the origin, tilted `deg` degrees
-/// about z (downhill +x).
+/// Where the drop starts along the slope, m (its base 1 m above the ground there).
+const START_X: Real = -3.0;
+
+/// The ground: a fixed 10 m x 10 m box, 1 m thick, whose top face passes through the origin,
+/// tilted `deg` degrees about z (downhill +x): sized to the scene (the drop starts at x = -3 m
+/// and runs at most 4 m in the 6 s simulated).
 pub fn ground_world(deg: Real) -> PhysicsWorld {
     let mut world = PhysicsWorld::default();
     let rot = frf::math::Rotation::from_rotation_z(-deg.to_radians());
-    let centre = rot * Vector::new(0.0, -1.0, 0.0);
+    let centre = rot * Vector::new(0.0, -0.5, 0.0);
     world.insert_collider(
-        ColliderBuilder::cuboid(40.0, 1.0, 15.0)
+        ColliderBuilder::cuboid(5.0, 0.5, 5.0)
             .translation(centre)
             .rotation(rot.to_scaled_axis()),
         None,
@@ -53,21 +64,21 @@ pub struct Outcome {
 }
 
 /// FRF: the seed blob (1.0 m^3) flying as a rapier body, dropped with its base 1 m above
-/// the ground at x = -5, handed off at impact, sliding for `secs`.
+/// the ground at x = [`START_X`], handed off at impact, sliding for `secs`.
 pub fn frf_drop(deg: Real, secs: Real, params: FluidParams) -> Outcome {
     let mut world = ground_world(deg);
     let mut blobs = BlobSet::new();
     let mut fluid = FluidPipeline::new();
-    let (y, _) = ground_at(deg, -5.0);
+    let (y, _) = ground_at(deg, START_X);
     blobs
         .insert(
             FluidBlobBuilder::new(seed_rest())
                 .params(params)
-                .translation(Vector::new(-5.0, y + 1.0, 0.0)),
+                .translation(Vector::new(START_X, y + 1.0, 0.0)),
             &mut world,
         )
         .expect("a valid blob");
-    let start = Vector::new(-5.0, 0.0, 0.0);
+    let start = Vector::new(START_X, 0.0, 0.0);
     let dt = world.integration_parameters.dt;
     let steps = (secs / dt).round() as usize;
     let (t, c) = (Instant::now(), cpu_s());
@@ -106,8 +117,8 @@ pub enum Viscosity {
 }
 
 /// salva: particles of radius `r` filling the same cap (radius 1 m, height 0.5 m), base 1 m
-/// above the ground at x = -5, DFSPH pressure with `viscosity`, at `density` kg/m^3,
-/// frames of `dt` for `secs`.
+/// above the ground at x = [`START_X`], DFSPH pressure with `viscosity`, at `density`
+/// kg/m^3, frames of `dt` for `secs`.
 pub fn salva_drop(
     deg: Real,
     secs: Real,
@@ -118,7 +129,7 @@ pub fn salva_drop(
 ) -> Outcome {
     let mut world = ground_world(deg);
     let mut fluids = FluidsPipeline::new(r, 2.0);
-    let (y0, normal) = ground_at(deg, -5.0);
+    let (y0, normal) = ground_at(deg, START_X);
     let d = 2.0 * r;
     let mut pts = Vec::new();
     let n = (1.0 / d).ceil() as i32;
@@ -127,7 +138,7 @@ pub fn salva_drop(
             for k in -n..=n {
                 let (x, yy, z) = (i as Real * d, (j as Real + 0.5) * d, k as Real * d);
                 if x * x + z * z + yy * yy / 0.25 <= 1.0 {
-                    pts.push(SVec::new(x - 5.0, y0 + 1.0 + yy, z));
+                    pts.push(SVec::new(x + START_X, y0 + 1.0 + yy, z));
                 }
             }
         }
@@ -207,7 +218,7 @@ pub fn salva_drop(
         cpu_ms_per_s: cpu * 1000.0 / simulated.max(dt) as f64,
         stable,
         note,
-        runout: mean.x - (-5.0),
+        runout: mean.x - START_X,
         footprint,
         count,
         broke: broke.is_some(),
@@ -223,28 +234,58 @@ pub fn shown(x: Real, broke: bool) -> String {
     }
 }
 
+/// One salva setting of the side by side.
+struct Setting {
+    viscosity: Viscosity,
+    /// kg/m^3, or `None` for the light particles (0.1 kg each).
+    density: Option<Real>,
+    /// Frames per second.
+    hz: Real,
+    /// Divided by FRF's cost in the ratios (viscous settings only).
+    compared: bool,
+}
+
 pub fn salva_section(smoke: bool, out: &mut String) {
     let secs = if smoke { 0.5 } else { 6.0 };
-    // About 370 particles of 0.07 m: 0.14 m apart, the spacing of the FRF cap's 201 SV
-    // vertices over its surface (~3.8 m^2 / 201 = (0.14 m)^2).
-    let r: Real = 0.07;
+    // 307 particles of 0.075 m (0.15 m apart) fill the cap: the matched resolution of the
+    // FRF cap's 201 SV vertices over its ~3.8 m^2 surface, (0.14 m)^2 each.
+    let r: Real = 0.075;
     let particle_volume = 6.4 * r * r * r;
     let light = 0.1 / particle_volume;
     let _ = writeln!(
         out,
         "\n## Side by side with salva3d 0.11 (same process, same rapier 0.36)\n\n\
-         The same 1 m^3 drop (cap of radius 1 m, height 0.5 m, base 1 m above the ground, \
-         {secs} s simulated). FRF: the seed blob (201 control points) through `frf::rapier`, \
-         60 Hz. salva: DFSPH, XSPH viscosity 0.5 (fluid and ground), particle radius {r} m; \
-         first at the real lava density, then (only if that failed) at the density that makes \
-         a particle 0.1 kg, then (only if that failed too) at 240 Hz.\n"
+         The same drop (a cap of radius 1 m and height 0.5 m, 0.85 m^3, base 1 m above the \
+         ground, {secs} s simulated) on a 10 m x 10 m ground box (salva scans every cell of \
+         the box it is coupled to: the box is sized to the scene). FRF: the seed blob (201 \
+         control points, 201 SV vertices) through `frf::rapier` at 60 Hz. salva: DFSPH \
+         pressure, particle radius {r} m (the matched surface resolution), with DFSPH's \
+         viscosity 0.5 (its viscous setting) at the real lava density and at particles of \
+         0.1 kg ({light:.0} kg/m^3), each at FRF's 60 Hz and at its own 240 Hz; and, for the \
+         record, XSPH 0.5 (velocity smoothing, not viscosity) at 60 Hz. The ratios divide the \
+         CPU time per simulated second of a stable viscous salva row by FRF's on the same \
+         ground.\n"
     );
     let _ = writeln!(
         out,
         "| ground | model | particles / points | density kg/m^3 | dt s | CPU ms per simulated s | wall ms per simulated s | stable | run-out m | footprint m |"
     );
     let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|");
-    let mut verdicts = Vec::new();
+    use Viscosity::{Dfsph, Xsph};
+    let settings = [
+        (Dfsph, Some(2600.0), 60.0, true),
+        (Dfsph, None, 60.0, true),
+        (Dfsph, Some(2600.0), 240.0, true),
+        (Dfsph, None, 240.0, true),
+        (Xsph, Some(2600.0), 60.0, false),
+    ]
+    .map(|(viscosity, density, hz, compared)| Setting {
+        viscosity,
+        density,
+        hz,
+        compared,
+    });
+    let mut ratios = Vec::new();
     for (deg, ground) in [(0.0, "flat"), (30.0, "30 degrees")] {
         let mut frf = Vec::new();
         for (name, sampling) in [
@@ -266,34 +307,20 @@ pub fn salva_section(smoke: bool, out: &mut String) {
                 f.runout,
                 f.footprint
             );
-            frf.push((name, f.cpu_ms_per_s));
+            frf.push((name, f.cpu_ms_per_s, f.runout));
         }
-        // DFSPH's own viscosity at a real lava density (known to diverge), then XSPH at the
-        // real density; the lighter particles and 240 Hz only while the ones before failed.
-        use Viscosity::{Dfsph, Xsph};
-        let mut best: Option<Outcome> = None;
-        for (k, (density, dt, visc)) in [
-            (2600.0, 1.0 / 60.0, Dfsph),
-            (2600.0, 1.0 / 60.0, Xsph),
-            (light, 1.0 / 60.0, Xsph),
-            (light, 1.0 / 240.0, Xsph),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            if best.is_some() {
-                break;
-            }
-            let s = salva_drop(deg, secs, r, density, dt, visc);
+        for set in &settings {
+            let density = set.density.unwrap_or(light);
+            let s = salva_drop(deg, secs, r, density, 1.0 / set.hz, set.viscosity);
+            let label = match set.viscosity {
+                Dfsph => "salva3d (DFSPH viscosity)",
+                Xsph => "salva3d (XSPH smoothing)",
+            };
             let _ = writeln!(
                 out,
-                "| {ground} | salva3d ({}) | {} | {density:.0} | 1/{:.0} | {:.1} | {:.1} | {} | {} | {} |",
-                match visc {
-                    Dfsph => "DFSPH viscosity",
-                    Xsph => "XSPH viscosity",
-                },
+                "| {ground} | {label} | {} | {density:.0} | 1/{:.0} | {:.1} | {:.1} | {} | {} | {} |",
                 s.count,
-                1.0 / dt,
+                set.hz,
                 s.cpu_ms_per_s,
                 s.ms_per_s,
                 if s.stable {
@@ -304,41 +331,26 @@ pub fn salva_section(smoke: bool, out: &mut String) {
                 shown(s.runout, s.broke),
                 shown(s.footprint, s.broke)
             );
-            if s.stable && k > 0 {
-                best = Some(s);
-            }
-        }
-        match best {
-            Some(s) => {
-                for (name, ms) in &frf {
-                    let ratio = s.cpu_ms_per_s / ms;
-                    let _ = writeln!(
-                        out,
-                        "| {ground} | **salva / {name}** | | | | **{ratio:.0}x** | | | | |"
-                    );
-                    verdicts.push(format!(
-                        "{ground}, {name}: salva costs {ratio:.0}x FRF (CPU per simulated second): {}",
-                        if ratio >= 100.0 {
-                            "target >= 100x MET".to_string()
-                        } else {
-                            format!(
-                                "target >= 100x MISSED by {:.0} %",
-                                100.0 * (1.0 - ratio / 100.0)
-                            )
-                        }
+            if s.stable && set.compared {
+                for (name, ms, runout) in &frf {
+                    ratios.push(format!(
+                        "{ground}: salva3d (DFSPH viscosity, {density:.0} kg/m^3, 1/{:.0} s) / \
+                         {name} at 1/60 s: **{:.0}x** (CPU per simulated second; run-outs \
+                         {} and {:.2} m)",
+                        set.hz,
+                        s.cpu_ms_per_s / ms,
+                        shown(s.runout, s.broke),
+                        runout,
                     ));
                 }
-            }
-            None => {
-                let _ = writeln!(
-                    out,
-                    "| {ground} | salva never stable here | | | | | | | | |"
-                );
             }
         }
     }
     let _ = writeln!(out);
-    for v in verdicts {
+    if ratios.is_empty() {
+        let _ = writeln!(out, "- no viscous salva setting stayed stable: no ratio");
+    }
+    for v in ratios {
         let _ = writeln!(out, "- {v}");
     }
 }
