@@ -143,6 +143,112 @@ pub(crate) fn solve_scale(poly: &[f64; 4], target: f64, guess: f64, lo: f64, hi:
     c
 }
 
+/// How much more than the target volume the blended offsets must be able to enclose: the
+/// blend stops short of the cubic's hump top, where the scale would swing with every step.
+const BLEND_MARGIN: f64 = 1.05;
+/// Bisection steps of the blend (1/256 of the way).
+const BLEND_STEPS: usize = 8;
+
+/// An offset `k` turned towards the unit direction `mean` by `alpha` in [0, 1] (0: `k`
+/// itself, 1: along `mean`), its length kept.
+#[inline]
+pub(crate) fn blend_offset(k: Vector, mean: Vector, alpha: Real) -> Vector {
+    if alpha <= 0.0 {
+        return k;
+    }
+    let len = k.length();
+    if len <= 0.0 {
+        return k;
+    }
+    ((k / len) * (1.0 - alpha) + mean * alpha).normalize_or(mean) * len
+}
+
+/// Whether the cubic `poly` reaches `target` somewhere on its growing branch in `[lo, hi]`.
+fn reaches(poly: &[f64; 4], target: f64, lo: f64, hi: f64) -> bool {
+    let c = solve_scale(poly, target, 1.0, lo, hi);
+    (eval(poly, c) - target).abs() <= 1e-6 * target.abs().max(1e-30)
+}
+
+/// The least blend of SV's offsets towards the blob's mean normal that lets them enclose
+/// `target` (with [`BLEND_MARGIN`] to spare), given the volume cubic of each blend
+/// (`poly_at(alpha)`): 0 when the offsets along the ground's normals already do (the paper's
+/// rule), 1 when even parallel offsets do not (the closest volume is then taken).
+///
+/// Why: over a concave crease (a V-valley's floor, a pit's foot, a step's inner corner) the
+/// ground's normals on the two sides face each other, so offsets along them cross over the
+/// crease once the fluid is thicker than its distance to it, SV folds through itself, and the
+/// enclosed volume, a cubic in the thickness scale, turns back down below the rest volume:
+/// measured on a V-valley of slope 1, the most it could enclose fell to 0.10 of the rest volume
+/// (and the volume with it) while parallel offsets could enclose 6.5 times it. Offsets turned
+/// towards one direction cross less; parallel ones never cross where SC does not fold.
+/// Deterministic: a fixed bisection.
+pub(crate) fn least_blend(
+    mut poly_at: impl FnMut(Real) -> [f64; 4],
+    target: f64,
+    lo: f64,
+    hi: f64,
+) -> Real {
+    let wanted = target * BLEND_MARGIN;
+    if reaches(&poly_at(0.0), wanted, lo, hi) {
+        return 0.0;
+    }
+    if !reaches(&poly_at(1.0), wanted, lo, hi) {
+        return 1.0;
+    }
+    let (mut fails, mut holds): (Real, Real) = (0.0, 1.0);
+    for _ in 0..BLEND_STEPS {
+        let mid = 0.5 * (fails + holds);
+        if reaches(&poly_at(mid), wanted, lo, hi) {
+            holds = mid;
+        } else {
+            fails = mid;
+        }
+    }
+    holds
+}
+
+/// SV's offsets `K` over the points `p` (in place) and the thickness scale `c` (returned) that
+/// enclose `target` m^3 with SC: the offsets turned towards `mean` as little as lets them
+/// ([`least_blend`]), then the scale solved on their cubic from `guess` within `[lo, hi]`.
+/// The calibrated model's volume correction; the paper's runs the same steps over its own
+/// one-pass sums.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn fit_offsets(
+    p: &[Vector],
+    k: &mut [Vector],
+    mean: Vector,
+    triangles: &[[u32; 3]],
+    boundary: &[[u32; 2]],
+    target: f64,
+    guess: f64,
+    (lo, hi): (f64, f64),
+) -> Real {
+    let base = thickness_polynomial(p, k, triangles, boundary);
+    let mut turned = Vec::new();
+    let alpha = least_blend(
+        |a| {
+            if a <= 0.0 {
+                return base;
+            }
+            turned.clear();
+            turned.extend(k.iter().map(|v| blend_offset(*v, mean, a)));
+            thickness_polynomial(p, &turned, triangles, boundary)
+        },
+        target,
+        lo,
+        hi,
+    );
+    let poly = if alpha > 0.0 {
+        for v in k.iter_mut() {
+            *v = blend_offset(*v, mean, alpha);
+        }
+        thickness_polynomial(p, k, triangles, boundary)
+    } else {
+        base
+    };
+    solve_scale(&poly, target, guess, lo, hi) as Real
+}
+
 /// The volume (m^3) and its centroid (m) of the closed surface with vertices `V = P + K`.
 pub(crate) fn volume_and_centroid(
     p: &[Vector],

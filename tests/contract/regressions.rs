@@ -1,6 +1,7 @@
 //! One test per fault the contract closed, named for what broke.
 
 use crate::check::G;
+use crate::terrain::Rng;
 use frf::*;
 use std::sync::Arc;
 
@@ -161,50 +162,185 @@ fn honey_in_pit_never_beats_free_fall() {
     assert!(last < 0.2, "still at {last} m/s after 30 s");
 }
 
-/// The volume SV encloses over SC, as a fraction of the rest volume, on a V-valley of slope
-/// `slope` (y = slope |x|), the blob dropped on one flank: the lowest and the last over `seconds`.
-fn valley_volume(params: FluidParams, slope: Real, seconds: Real) -> (Real, Real) {
-    let valley = move |x: Real, _z: Real| slope * x.abs();
+/// The volume SV encloses over SC, as a fraction of the rest volume, on the heightfield
+/// `height` (12 m square, 0.05 m cells), the seed blob dropped at `at` (x, z): the lowest and
+/// the highest after any frame over `seconds` at 1/60 s.
+fn crease_volume(
+    params: FluidParams,
+    height: impl Fn(Real, Real) -> Real,
+    at: (Real, Real),
+    seconds: Real,
+) -> (Real, Real) {
     let ground = ParrySurface::heightfield(
-        terrain::heightfield_from_fn(12.0, 12.0, 241, 241, valley).expect("valley"),
+        terrain::heightfield_from_fn(12.0, 12.0, 241, 241, height).expect("terrain"),
     );
     let mut blob = BlobBuilder::new(seed_rest())
         .params(params)
-        .position(Vector::new(-1.0, 5.0, 0.0))
+        .position(Vector::new(at.0, 5.0, at.1))
         .build(&ground)
         .expect("blob");
     let rest = blob.rest().volume();
-    let mut lowest = Real::INFINITY;
+    let (mut lowest, mut highest) = (Real::INFINITY, Real::NEG_INFINITY);
     run(&mut blob, &ground, seconds, 1.0 / 60.0, |b| {
         lowest = lowest.min(b.volume() / rest);
+        highest = highest.max(b.volume() / rest);
     });
-    (lowest, blob.volume() / rest)
+    (lowest, highest)
 }
 
-/// A blob in a V-shaped valley keeps the volume within the stated 1 % of its rest volume, both
-/// models, on flanks of 0.3, 0.6 and 1.0 (17 to 45 degrees).
+/// A blob in a V-shaped valley (y = slope |x|) keeps its volume within the stated 1 % of its
+/// rest volume, both models, on flanks of 0.3, 0.6 and 1.0 (17 to 45 degrees), 6 s.
 ///
-/// FAILS, not fixed by the contract (ignored so the binary stays green; run with
-/// `--ignored`): measured lowest / last ratios over 6 s, paper model 0.707 / 0.707 (slope
-/// 0.3), 0.196 / 0.204 (0.6), 0.095 / 0.098 (1.0); calibrated honey 1.000, 1.000, and
-/// 0.118 / 0.840 on slope 1.0. The paper model's loss grows with the valley's angle, which
-/// points at SV being built along normals that face each other across the valley floor, so
-/// the two flanks' SV cross and the enclosed volume folds; not yet confirmed.
+/// Seen before: the paper model's volume fell to 0.707 (slope 0.3), 0.20 (0.6) and 0.10
+/// (1.0) of rest, calibrated honey to 0.49 on slope 1.0. The cause, measured: the flanks'
+/// normals face each other, so SV's offsets along them crossed over the valley floor once the
+/// fluid was thicker than its distance to it, and the enclosed volume (a cubic in the
+/// thickness scale) turned back down below the rest volume: the most any scale could enclose
+/// fell to 0.10 of it on slope 1.0, while offsets along the blob's mean normal could enclose
+/// 6.5 times it. Now the offsets are turned towards the mean normal as little as lets them
+/// hold the volume (`blob/volume.rs`, `least_blend`); measured: 1.000 in every run.
 #[test]
-#[ignore = "the V-valley volume loss is not fixed yet (see the doc comment)"]
 fn v_valley_keeps_volume() {
-    let mut worst: Real = 1.0;
     for (name, params) in [
         ("paper", FluidParams::default()),
         ("honey", FluidParams::preset(Material::Honey)),
     ] {
         for slope in [0.3, 0.6, 1.0] {
-            let (lowest, last) = valley_volume(params.clone(), slope, 6.0);
-            eprintln!(
-                "valley {name} slope {slope}: volume lowest {lowest:.3}, last {last:.3} of rest"
+            let valley = move |x: Real, _z: Real| slope * x.abs();
+            let (lowest, highest) = crease_volume(params.clone(), valley, (-1.0, 0.0), 6.0);
+            eprintln!("valley {name} slope {slope}: volume {lowest:.4} to {highest:.4} of rest");
+            assert!(
+                lowest > 0.99 && highest < 1.01,
+                "{name}, slope {slope}: volume {lowest} to {highest} of rest"
             );
-            worst = worst.min(lowest);
         }
     }
-    assert!(worst > 0.99, "volume down to {worst} of the rest volume");
+}
+
+/// Generated concave creases, the class of the V-valley's fault: valleys of random slope
+/// (0.2 to 1.2), square pits with walls one cell wide (80 degrees and more) and steps up
+/// (risers of 0.2 to 0.5 m: an inner corner at each foot), random drops, both models, 5 s at
+/// 1/60 s: the volume within the stated 1 % of rest after every frame.
+#[test]
+fn generated_creases_keep_volume() {
+    let mut rng = Rng::new(0x0c2e_a5e5);
+    let mut worst: Real = 0.0;
+    for k in 0..6 {
+        let height: Box<dyn Fn(Real, Real) -> Real> = match k % 3 {
+            0 => {
+                let slope = rng.range(0.2, 1.2);
+                Box::new(move |x, _| slope * x.abs())
+            }
+            1 => {
+                let (half, depth) = (rng.range(1.0, 2.0), rng.range(0.5, 1.5));
+                Box::new(move |x: Real, z: Real| {
+                    if x.abs().max(z.abs()) < half {
+                        -depth
+                    } else {
+                        0.0
+                    }
+                })
+            }
+            _ => {
+                let (x0, rise) = (rng.range(0.5, 1.5), rng.range(0.2, 0.5));
+                Box::new(move |x, _| if x > x0 { rise } else { 0.0 })
+            }
+        };
+        let at = (rng.range(-1.5, 0.5), rng.range(-0.5, 0.5));
+        for params in [FluidParams::default(), FluidParams::preset(Material::Honey)] {
+            let (lowest, highest) = crease_volume(params, &height, at, 5.0);
+            eprintln!("crease {k}: volume {lowest:.4} to {highest:.4} of rest");
+            worst = worst.max(1.0 - lowest).max(highest - 1.0);
+        }
+    }
+    assert!(worst < 0.01, "volume off by {worst} of rest");
+}
+
+/// A closed box as a TriMesh (faces wound outwards): `half` m across in x and z from its
+/// centre, from y = 0 to `height`.
+fn closed_box(half: Real, height: Real) -> ParrySurface {
+    let (h, y) = (half, height);
+    let c = |x: Real, y: Real, z: Real| Vector::new(x, y, z);
+    let v = vec![
+        c(-h, 0.0, -h),
+        c(h, 0.0, -h),
+        c(h, 0.0, h),
+        c(-h, 0.0, h),
+        c(-h, y, -h),
+        c(h, y, -h),
+        c(h, y, h),
+        c(-h, y, h),
+    ];
+    // Each face's four corners, and which way is out of the box.
+    let faces: [([usize; 4], Vector); 6] = [
+        ([0, 1, 2, 3], -Vector::Y),
+        ([4, 5, 6, 7], Vector::Y),
+        ([0, 1, 5, 4], -Vector::Z),
+        ([3, 2, 6, 7], Vector::Z),
+        ([0, 3, 7, 4], -Vector::X),
+        ([1, 2, 6, 5], Vector::X),
+    ];
+    let mut t = Vec::new();
+    for (q, out) in faces {
+        let [a, b, cc, d] = q.map(|i| i as u32);
+        let n = (v[q[1]] - v[q[0]]).cross(v[q[2]] - v[q[0]]);
+        if n.dot(out) > 0.0 {
+            t.extend([[a, b, cc], [a, cc, d]]);
+        } else {
+            t.extend([[a, cc, b], [a, d, cc]]);
+        }
+    }
+    ParrySurface::trimesh(terrain::trimesh(v, t).expect("box"))
+}
+
+/// Spawned inside a closed TriMesh (issue 12): a blob given at y = 1 m inside a 4 m tall
+/// closed box used to land on the box's inner floor (y = 0), inside the solid: its placement
+/// ray started inside and met the floor's back. Now every control point is placed on the
+/// box's top (y = 4, within 1e-4 m), in both models, and after 2 s at 1/60 s every point is
+/// still outside the box (none under its top by more than 1e-4 m where it is over the box).
+#[test]
+fn blob_spawned_inside_closed_trimesh_lands_on_its_top() {
+    let solid = closed_box(3.0, 4.0);
+    for params in [FluidParams::default(), FluidParams::preset(Material::Honey)] {
+        let mut blob = BlobBuilder::new(seed_rest())
+            .params(params)
+            .position(Vector::new(0.2, 1.0, -0.1))
+            .build(&solid)
+            .expect("blob");
+        let placed = blob
+            .control_points()
+            .iter()
+            .map(|p| (p.y - 4.0).abs())
+            .fold(0.0, Real::max);
+        assert!(
+            placed < 1e-4,
+            "a control point placed {placed} m off the box's top"
+        );
+        let mut deepest: Real = Real::NEG_INFINITY;
+        run(&mut blob, &solid, 2.0, 1.0 / 60.0, |b| {
+            for p in b.control_points() {
+                if p.x.abs() < 3.0 && p.z.abs() < 3.0 {
+                    deepest = deepest.max(4.0 - p.y);
+                }
+            }
+        });
+        eprintln!("inside a box: placed within {placed:.1e} m of the top; deepest {deepest:.1e} m");
+        assert!(deepest < 1e-4, "a point {deepest} m inside the box");
+    }
+}
+
+/// Spawned under a heightfield: a blob given 2 m under a gentle slope's surface is put on the
+/// surface over it (every control point within 1e-4 m of it).
+#[test]
+fn blob_spawned_under_heightfield_lands_on_it() {
+    let ground = ParrySurface::heightfield(
+        terrain::heightfield_from_fn(20.0, 20.0, 81, 81, |x, _| 0.1 * x).expect("slope"),
+    );
+    let blob = BlobBuilder::new(seed_rest())
+        .position(Vector::new(0.0, -2.0, 0.0))
+        .build(&ground)
+        .expect("blob");
+    for p in blob.control_points() {
+        assert!((p.y - 0.1 * p.x).abs() < 1e-4, "{p:?} off the surface");
+    }
 }

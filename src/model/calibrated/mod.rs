@@ -433,19 +433,26 @@ pub(super) fn rebuild_surface(blob: &mut Blob, st: &CalibratedState) {
         offsets[i] = nrm * h;
     }
     let scale = if blob.params.volume_correction {
-        let poly = crate::blob::volume::thickness_polynomial(
+        // Turned towards the mean normal where a concave crease folds them (`fit_offsets`).
+        let mean = blob
+            .normals
+            .iter()
+            .copied()
+            .sum::<Vector>()
+            .normalize_or(UP);
+        crate::blob::volume::fit_offsets(
             &blob.points,
-            &offsets,
+            &mut offsets,
+            mean,
             blob.rest.triangles(),
             blob.rest.boundary(),
-        );
-        crate::blob::volume::solve_scale(
-            &poly,
             st.volume() as f64,
             blob.thickness_scale as f64,
-            blob.params.volume_scale_min as f64,
-            blob.params.volume_scale_max as f64,
-        ) as Real
+            (
+                blob.params.volume_scale_min as f64,
+                blob.params.volume_scale_max as f64,
+            ),
+        )
     } else {
         1.0
     };

@@ -110,6 +110,8 @@ fn chunk_moments(u: &[V64], w: &[V64], tris: &[[u32; 3]]) -> Moments {
 pub(crate) struct RebuildScratch {
     u: Vec<V64>,
     w: Vec<V64>,
+    /// The offsets turned towards the mean normal (`blend_w`).
+    w2: Vec<V64>,
     per_point: Vec<(Real, Vector)>,
     /// A finer SV's (P_f, K_f before the thickness scale).
     fine: Vec<(Vector, Vector)>,
@@ -163,6 +165,48 @@ fn wide(k: Vector) -> V64 {
     [k.x as f64, k.y as f64, k.z as f64]
 }
 
+/// The volume and moment polynomials of SV's mesh (`u` its base points, `w` its offsets, in
+/// the volume sums' frame) with SC and the skirt along the rim, summed in fixed chunks.
+fn moments_of<E: Exec<()>>(
+    blob: &Blob,
+    u: &[V64],
+    w: &[V64],
+    chunks: &mut Vec<Moments>,
+) -> Moments {
+    let tris = blob.rest.surface_triangles();
+    E::map(&(), tris.len().div_ceil(VOLUME_CHUNK), chunks, |_, k| {
+        let end = ((k + 1) * VOLUME_CHUNK).min(tris.len());
+        chunk_moments(u, w, &tris[k * VOLUME_CHUNK..end])
+    });
+    let mut m = Moments::default();
+    for c in chunks.iter() {
+        m.add(c);
+    }
+    // The skirt along the rim: quads V_b, V_a, P_a, P_b as two triangles.
+    let zero = [0.0; 3];
+    for &[a, b] in blob.rest.surface_boundary() {
+        let (a, b) = (a as usize, b as usize);
+        m.tet([u[b], u[a], u[a]], [w[b], w[a], zero], false);
+        m.tet([u[b], u[a], u[b]], [w[b], zero, zero], false);
+    }
+    m.scaled()
+}
+
+/// `scratch.w2`: SV's offsets (the finer SV's, or the control points') turned towards `mean`
+/// by `alpha` ([`crate::blob::volume::blend_offset`]).
+fn blend_w<E: Exec<()>>(blob: &Blob, scratch: &mut RebuildScratch, mean: Vector, alpha: Real) {
+    let blend = |k: Vector| wide(crate::blob::volume::blend_offset(k, mean, alpha));
+    if blob.rest.drivers().is_some() {
+        let fine = &scratch.fine;
+        E::map(&(), fine.len(), &mut scratch.w2, |_, f| blend(fine[f].1));
+    } else {
+        let per_point = &scratch.per_point;
+        E::map(&(), per_point.len(), &mut scratch.w2, |_, i| {
+            blend(per_point[i].1)
+        });
+    }
+}
+
 pub(crate) fn rebuild<E: Exec<()>>(blob: &mut Blob, scratch: &mut RebuildScratch) {
     let n = blob.points.len();
     let (mut y_min, mut y_max) = (Real::INFINITY, -Real::INFINITY);
@@ -207,29 +251,47 @@ pub(crate) fn rebuild<E: Exec<()>>(blob: &mut Blob, scratch: &mut RebuildScratch
         E::map(&(), n, &mut scratch.w, |_, i| wide(per_point[i].1));
     }
     // The volume sums run over SV's mesh (the finer one, against its interpolated base).
-    let tris = blob.rest.surface_triangles();
-    let (u, w) = (&scratch.u, &scratch.w);
-    E::map(
-        &(),
-        tris.len().div_ceil(VOLUME_CHUNK),
-        &mut scratch.chunks,
-        |_, k| {
-            let end = ((k + 1) * VOLUME_CHUNK).min(tris.len());
-            chunk_moments(u, w, &tris[k * VOLUME_CHUNK..end])
-        },
-    );
-    let mut m = Moments::default();
-    for c in &scratch.chunks {
-        m.add(c);
+    let mut m = moments_of::<E>(blob, &scratch.u, &scratch.w, &mut scratch.chunks);
+    let p = &blob.params;
+    // Over a concave crease the offsets along the ground's normals cross and cannot enclose
+    // the rest volume: turn them towards the blob's mean normal, as little as does
+    // (`volume::least_blend`).
+    let mean = blob
+        .normals
+        .iter()
+        .copied()
+        .sum::<Vector>()
+        .normalize_or(UP);
+    let alpha = if p.volume_correction {
+        let (lo, hi) = (p.volume_scale_min as f64, p.volume_scale_max as f64);
+        let target = blob.rest.volume() as f64;
+        let base = m.vol;
+        let blob_ref: &Blob = blob;
+        crate::blob::volume::least_blend(
+            |a| {
+                if a <= 0.0 {
+                    return base;
+                }
+                blend_w::<E>(blob_ref, scratch, mean, a);
+                moments_of::<E>(blob_ref, &scratch.u, &scratch.w2, &mut scratch.chunks).vol
+            },
+            target,
+            lo,
+            hi,
+        )
+    } else {
+        0.0
+    };
+    if alpha > 0.0 {
+        blend_w::<E>(blob, scratch, mean, alpha);
+        m = moments_of::<E>(blob, &scratch.u, &scratch.w2, &mut scratch.chunks);
+        for (_, k) in scratch.fine.iter_mut() {
+            *k = crate::blob::volume::blend_offset(*k, mean, alpha);
+        }
+        for (_, k) in scratch.per_point.iter_mut() {
+            *k = crate::blob::volume::blend_offset(*k, mean, alpha);
+        }
     }
-    // The skirt along the rim: quads V_b, V_a, P_a, P_b as two triangles.
-    let zero = [0.0; 3];
-    for &[a, b] in blob.rest.surface_boundary() {
-        let (a, b) = (a as usize, b as usize);
-        m.tet([u[b], u[a], u[a]], [w[b], w[a], zero], false);
-        m.tet([u[b], u[a], u[b]], [w[b], zero, zero], false);
-    }
-    let m = m.scaled();
     let p = &blob.params;
     let scale = if p.volume_correction {
         crate::blob::volume::solve_scale(
