@@ -2,6 +2,7 @@
 //! visible surface SV rebuilt from them. How it moves is [`crate::FrfPipeline`]'s business.
 
 mod builder;
+mod head;
 mod model_state;
 mod rest_mesh;
 pub mod rest_shape;
@@ -9,6 +10,14 @@ pub(crate) mod volume;
 
 pub use builder::{BlobBuilder, MIN_PAPER_RADIUS};
 pub(crate) use model_state::ModelState;
+
+/// The most control points, and the most SV vertices, one blob may have: the one bound on a
+/// blob's size, whether it comes from a file (`cap.points`, `cap.control_points`, an OBJ fluid
+/// mesh), a generated cap ([`RestShape::cap`]) or a builder ([`BlobBuilder::build`] refuses a
+/// larger rest shape). It keeps memory bounded (a blob of this size needs some 100 MB with its
+/// rest shape) and a step's time finite: the grid repulsion is O(n), about 30 ms a step here;
+/// the paper's all-pairs search is n^2 = 1e10 pairs, seconds a step.
+pub const MAX_BLOB_POINTS: usize = 100_000;
 
 use crate::blob::rest_shape::RestShape;
 use crate::ground::{Ground, Sampler};
@@ -72,6 +81,8 @@ pub struct Blob {
     /// The lowest height a supported point has stood at, m: under it by a margin, with no
     /// ground below, the blob has left the world.
     pub(crate) lowest_ground: Real,
+    /// What bounds its points' speeds (`head.rs`).
+    pub(crate) head: head::EnergyHead,
 }
 
 impl Blob {

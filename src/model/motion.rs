@@ -24,12 +24,14 @@
 //!   drop steeper than it (it leaves the ground there). The check is by angle: the rise over
 //!   the move's horizontal run, whatever the run, with a slack of 1e-6 m per metre of height
 //!   for the rounding of two f32 heights.
-//! - **Speed.** The moves add no speed of their own: landing and meeting a face only remove
-//!   the velocity's part into the ground. So a point is as fast as free fall from the highest
-//!   point of the blob's start and the ground, `sqrt(v0^2 + 2 g (y_max - y))`, allows, plus what
-//!   the model's own forces give (the paper's repulsion spreads a blob on flat ground). This
-//!   bound is checked, not enforced: `tests/contract` measures it over generated scenes (the
-//!   fastest point at 0.99 of it).
+//! - **No point is faster than free fall from the blob's highest point allows.** The moves
+//!   add no speed of their own: landing and meeting a face only remove the velocity's part
+//!   into the ground. What the model's forces give is held after every frame by the pipeline
+//!   to the blob's energy head ([`crate::Blob::speed_bound`]: `sqrt(v0^2 + 2 g (head - y) +
+//!   w^2)`, the head the highest point of the blob's start or of what fed it energy since,
+//!   `v0` its fastest start speed, `w^2` the paper's repulsion's share). `tests/contract`
+//!   checks it over generated scenes against the stricter bound from the scene's highest point
+//!   without `w` (the fastest point at 0.99 of it).
 
 use crate::ground::surface::{ObstacleHit, SlidingSurface, SurfaceHit};
 use crate::ground::Sampler;

@@ -11,6 +11,7 @@ impl BlobBuilder {
         let mut blob = self.assemble(surface)?;
         crate::model::paper::rebuild::rebuild_surface(&mut blob);
         crate::model::calibrated::init(&mut blob);
+        blob.set_head();
         Ok(blob)
     }
 }

@@ -147,10 +147,44 @@ pub(crate) fn contain<M: Model>(model: &mut M, blob: &mut Blob, backup: &Backup)
     };
 }
 
+/// The ground contract's third rule: no point faster than free fall from the blob's energy
+/// head allows ([`Blob::speed_bound`] under `gravity`). A point past it keeps its direction at
+/// the bound's speed: the models' moves add no speed of their own, so this only ever takes
+/// off what rounding, a stiff force or a long step put on. Returns how many points it held.
+pub(crate) fn hold_free_fall(blob: &mut Blob, gravity: Vector) -> usize {
+    if blob.status != BlobStatus::Active {
+        return 0;
+    }
+    let g = gravity.length();
+    let mut held = 0;
+    for i in 0..blob.points.len() {
+        let bound = blob.speed_bound(blob.points[i].y, g);
+        let v = blob.velocities[i];
+        let speed = v.length();
+        if speed > bound {
+            blob.velocities[i] = v * (bound / speed);
+            held += 1;
+        }
+    }
+    if held > 0 {
+        log::trace!(
+            "frf: {held} points held to the free-fall bound at t = {:.4} s",
+            blob.time
+        );
+    }
+    held
+}
+
 /// How far below the lowest ground its points stood on a blob must have fallen, every point
-/// in the air with no ground under any, to have left the world, m: the rapier layer's
+/// in the air with no ground under any, to have left the world, m, on a ground that does not
+/// say where it ends ([`SlidingSurface::bounds`] is `None`): the rapier layer's
 /// `WorldBound::BelowGround` default, the same idea for the core.
 pub const LEFT_WORLD_MARGIN: Real = 50.0;
+
+/// How far below the bottom of a bounded ground's box every point must be to have left the
+/// world, m: under the box, falling, nothing can meet the ground again, so the margin is only
+/// for the rounding of the box (f32 heights of a few km round to millimetres).
+pub const LEFT_BOUNDS_MARGIN: Real = 1.0;
 
 /// How far down the last check looks for ground under a falling point, m.
 const LEFT_WORLD_RAY: Real = 1.0e6;
@@ -164,22 +198,33 @@ pub(crate) fn track_ground(blob: &mut Blob) {
     }
 }
 
-/// Freezes a blob that left the world: falling (`gravity` down), every point in the air more
-/// than [`LEFT_WORLD_MARGIN`] below the lowest ground it stood on, and no ground under any.
-/// It is never stepped again, so it costs nothing; its volume is its rest volume (the fluid
-/// is all there, but an SV over points in free fall measures nothing).
+/// The height under which a falling blob has left the world, m: [`LEFT_BOUNDS_MARGIN`] below
+/// the ground's box, or on an unbounded ground [`LEFT_WORLD_MARGIN`] below the lowest ground
+/// the blob stood on (infinitely low, never, if it stood on none).
+pub(crate) fn world_floor<S: SlidingSurface + ?Sized>(blob: &Blob, surface: &S) -> Real {
+    match surface.bounds() {
+        Some(b) => b.mins.y - LEFT_BOUNDS_MARGIN,
+        None => blob.lowest_ground - LEFT_WORLD_MARGIN,
+    }
+}
+
+/// Freezes a blob that left the world: gravity down, every point in the air, falling (not
+/// rising) and below [`world_floor`], and no ground under any. It is never stepped again, so
+/// it costs nothing; its volume is its rest volume (the fluid is all there, but an SV over
+/// points in free fall measures nothing).
 pub(crate) fn leave_world<S: SlidingSurface + ?Sized>(
     blob: &mut Blob,
     surface: &S,
     gravity: Vector,
 ) {
-    let floor = blob.lowest_ground - LEFT_WORLD_MARGIN;
+    let floor = world_floor(blob, surface);
     let falling = gravity.y < 0.0 && floor.is_finite();
     if !falling
         || blob.status != BlobStatus::Active
         || blob.supported.iter().any(|s| *s)
         // The points are finite here: a non-finite one froze the blob in `contain`.
         || blob.points.iter().any(|p| p.y >= floor)
+        || blob.velocities.iter().any(|v| v.y > 0.0)
         || blob
             .points
             .iter()
@@ -187,10 +232,16 @@ pub(crate) fn leave_world<S: SlidingSurface + ?Sized>(
     {
         return;
     }
+    let under = match surface.bounds() {
+        Some(_) => format!("{LEFT_BOUNDS_MARGIN} m under the ground's box"),
+        None => format!(
+            "{LEFT_WORLD_MARGIN} m under the lowest ground it stood on ({:.3} m)",
+            blob.lowest_ground
+        ),
+    };
     let reason = format!(
-        "left the world: every point fell over {LEFT_WORLD_MARGIN} m below the lowest ground it \
-         stood on ({:.3} m), with no ground under any",
-        blob.lowest_ground
+        "left the world: every point fell below y = {floor:.3} m, {under}, with no ground \
+         under any"
     );
     log::warn!("frf: blob frozen at t = {:.4} s: {reason}", blob.time);
     blob.volume = blob.rest.volume();

@@ -18,7 +18,7 @@ mod guard;
 
 pub use crate::model::{ObstacleImpulse, StepStats};
 pub use fixed_step::FixedStep;
-pub use guard::LEFT_WORLD_MARGIN;
+pub use guard::{LEFT_BOUNDS_MARGIN, LEFT_WORLD_MARGIN};
 
 use crate::blob::{Blob, BlobStatus};
 use crate::ground::surface::SlidingSurface;
@@ -267,6 +267,7 @@ fn guarded<M: Model, S: SlidingSurface + ?Sized, E: Exec<S> + Exec<()>>(
     backup.save(blob);
     model.advance::<S, E>(blob, surface, frame, out);
     guard::contain(model, blob, backup);
+    guard::hold_free_fall(blob, frame.gravity);
     guard::track_ground(blob);
     guard::leave_world(blob, surface, frame.gravity);
     guard::settle(blob, frame.dt - out.stats.dropped_time);

@@ -33,6 +33,9 @@ pub struct Violations {
     /// The deepest point under the ground, m; the steepest climb's excess rise, m; the largest
     /// ratio of a speed to its bound.
     pub worst: (Real, Real, Real),
+    /// The largest `|V / V0 - 1|` of the enclosed volume after a frame with every point on
+    /// the ground, and after any frame.
+    pub volume: (Real, Real),
 }
 
 impl Violations {
@@ -44,6 +47,8 @@ impl Violations {
         self.worst.0 = self.worst.0.max(o.worst.0);
         self.worst.1 = self.worst.1.max(o.worst.1);
         self.worst.2 = self.worst.2.max(o.worst.2);
+        self.volume.0 = self.volume.0.max(o.volume.0);
+        self.volume.1 = self.volume.1.max(o.volume.1);
     }
 }
 
@@ -53,7 +58,8 @@ impl Violations {
 /// - no point supported before and after a frame rose more than `tan(max_climb_slope)` times
 ///   its horizontal run, plus [`CLIMB_SLACK`];
 /// - no point faster than `sqrt(v0^2 + 2 g (y_max - y))`, `v0` the fastest start speed and
-///   `y_max` the highest of the blob's start (its SV) and the ground.
+///   `y_max` the highest of the blob's start (its SV) and the ground, nor than the bound the
+///   pipeline holds it to, [`Blob::speed_bound`].
 pub fn run_checked(
     t: &Terrain,
     params: FluidParams,
@@ -86,6 +92,11 @@ pub fn run_checked(
             .zip(blob.supported().iter().copied())
             .collect();
         pipeline.step(&mut blob, &t.surface, Vector::new(0.0, -G, 0.0), dt);
+        let off = (blob.volume() / blob.rest().volume() - 1.0).abs();
+        out.volume.1 = out.volume.1.max(off);
+        if blob.supported().iter().all(|s| *s) {
+            out.volume.0 = out.volume.0.max(off);
+        }
         let now = blob
             .control_points()
             .iter()
@@ -108,7 +119,10 @@ pub fn run_checked(
             }
             let bound = (v0 * v0 + 2.0 * G * (y_max - p.y).max(0.0)).sqrt();
             let ratio = vel.length() / bound.max(1e-6);
-            if ratio > 1.0 + 1e-4 {
+            // The scene's bound, and the one the pipeline holds every point to (the blob's
+            // energy head: its own start and, in the paper's model, the repulsion's share).
+            let held = blob.speed_bound(p.y, G);
+            if ratio > 1.0 + 1e-4 || vel.length() > held * (1.0 + 1e-5) + 1e-6 {
                 out.too_fast += 1;
             }
             out.worst.2 = out.worst.2.max(ratio);
