@@ -133,6 +133,23 @@ impl BlobBuilder {
         let p = &self.params;
         p.validate()?;
         let rest = self.rest;
+        let size = rest.len().max(rest.surface_len());
+        if size > super::MAX_BLOB_POINTS {
+            return Err(crate::error::ParamError::new(
+                "rest shape",
+                format!(
+                    "{} control points, {} SV vertices",
+                    rest.len(),
+                    rest.surface_len()
+                ),
+                format!(
+                    "a blob may have at most {} control points and SV vertices \
+                     (frf::blob::MAX_BLOB_POINTS)",
+                    super::MAX_BLOB_POINTS
+                ),
+            )
+            .into());
+        }
         if p.model == crate::params::ModelKind::Calibrated && rest.drivers().is_some() {
             // Its volume shares and thicknesses live on the control mesh's own SV.
             return Err(crate::error::ParamError::new(
@@ -217,14 +234,18 @@ impl BlobBuilder {
         for b in rest.base_points() {
             let w = pose.transform_point(*b);
             let origin = Vector::new(w.x, top, w.z);
-            // Near the given height first; then from far above, for a position given below
-            // the ground.
-            let near = surface.cast_down(
-                origin + UP * p.probe_up,
-                2.0 * p.probe_up + p.probe_down + (top - w.y).max(0.0),
+            // Near the given height first; a column that starts inside a solid (or under a
+            // heightfield) rises out of it; one with nothing below, from far above.
+            let reach = 2.0 * p.probe_up + p.probe_down + (top - w.y).max(0.0);
+            let landed = crate::ground::land_column(
+                surface,
+                w.x,
+                w.z,
+                top + p.probe_up,
+                reach,
+                PLACEMENT_HEIGHT,
             );
-            let far = || surface.cast_down(origin + UP * PLACEMENT_HEIGHT, 2.0 * PLACEMENT_HEIGHT);
-            match near.or_else(far) {
+            match landed {
                 Some(hit) => {
                     points.push(hit.point);
                     normals.push(hit.normal);
@@ -284,6 +305,8 @@ impl BlobBuilder {
             still_time: 0.0,
             sleep_box: (Vector::ZERO, Vector::ZERO),
             lowest_ground: Real::INFINITY,
+            // Set once SV is built (`pipeline/build.rs`).
+            head: super::head::EnergyHead::UNSET,
         };
         Ok(blob)
     }

@@ -3,9 +3,10 @@
 
 use super::builder::FluidBlobBuilder;
 use crate::math::{Real, UP};
+use crate::surface::{below_on_shape, cast_down_on_shape, SlidingSurface, SurfaceHit};
 use crate::{BlobError, ParrySurface, Pose, Vector};
 use rapier3d::parry::shape::SharedShape;
-use rapier3d::prelude::{PhysicsWorld, Ray};
+use rapier3d::prelude::{Collider, PhysicsWorld};
 
 /// Why a blob could not be inserted into a [`super::BlobSet`]. Nothing was added to the set or
 /// to the rapier world.
@@ -55,11 +56,31 @@ pub(crate) fn validate(spec: &FluidBlobBuilder) -> Result<(), InsertError> {
 /// top, m (as the core's placement does).
 const FAR_ABOVE: Real = 1.0e4;
 
+/// The scene's fixed, solid colliders as a ground: the highest hit of a downward ray over all
+/// of them, and the first that holds a point inside or under it.
+struct FixedColliders<'a>(Vec<&'a Collider>);
+
+impl SlidingSurface for FixedColliders<'_> {
+    fn cast_down(&self, origin: Vector, max_dist: Real) -> Option<SurfaceHit> {
+        self.0
+            .iter()
+            .filter_map(|co| cast_down_on_shape(co.shape(), co.position(), origin, max_dist))
+            .max_by(|a, b| a.point.y.total_cmp(&b.point.y))
+    }
+    fn below(&self, point: Vector) -> Option<SurfaceHit> {
+        self.0
+            .iter()
+            .find_map(|co| below_on_shape(co.shape(), co.position(), point))
+    }
+}
+
 /// How far the pose must rise so that no vertex of the posed rest mesh lies inside or under
-/// the scene's fixed colliders (m, 0 when none does). Each vertex's column is cast downwards
-/// from the blob's top; a column that starts inside a solid, or finds nothing below the top,
-/// is cast from far above, so a blob spawned under a heightfield finds the surface over it,
-/// while one spawned under an overhang keeps the ground beneath it.
+/// the scene's fixed colliders (m, 0 when none does). Each vertex's column lands as the core's
+/// placement lands a control point ([`crate::ground::land_column`]): dropped from the blob's
+/// top onto the first outside of a solid below it, a column that starts inside a solid (a
+/// closed TriMesh, a cuboid, under a heightfield) rising out of it first; so a blob spawned
+/// under a heightfield or inside a closed mesh finds the surface over it, while one spawned
+/// under an overhang keeps the ground beneath it.
 pub(crate) fn lift_out_of_ground(spec: &FluidBlobBuilder, world: &PhysicsWorld) -> Real {
     let pose = spec.core.pose;
     let rest = &spec.core.rest;
@@ -73,39 +94,29 @@ pub(crate) fn lift_out_of_ground(spec: &FluidBlobBuilder, world: &PhysicsWorld) 
         .iter()
         .map(|v| v.y)
         .fold(pose.translation.y, Real::max);
-    let grounds: Vec<_> = world
-        .colliders
-        .iter()
-        .filter(|(_, co)| {
-            !co.is_sensor()
-                && co
-                    .parent()
-                    .and_then(|b| world.bodies.get(b))
-                    .is_none_or(|b| b.is_fixed())
-        })
-        .map(|(_, co)| co)
-        .collect();
-    if grounds.is_empty() {
+    let grounds = FixedColliders(
+        world
+            .colliders
+            .iter()
+            .filter(|(_, co)| {
+                !co.is_sensor()
+                    && co
+                        .parent()
+                        .and_then(|b| world.bodies.get(b))
+                        .is_none_or(|b| b.is_fixed())
+            })
+            .map(|(_, co)| co)
+            .collect(),
+    );
+    if grounds.0.is_empty() {
         return 0.0;
     }
-    // The highest hit of a downward ray from `from`, and whether it started inside a solid.
-    let cast = |from: Vector| -> Option<(Real, bool)> {
-        let ray = Ray::new(from, -UP);
-        grounds
-            .iter()
-            .filter_map(|co| {
-                co.shape()
-                    .cast_ray(co.position(), &ray, 2.0 * FAR_ABOVE, true)
-            })
-            .map(|toi| (from.y - toi, toi <= 0.0))
-            .max_by(|a, b| a.0.total_cmp(&b.0))
-    };
     let mut lift: Real = 0.0;
     for v in &posed {
-        let near = cast(Vector::new(v.x, top + 1e-3, v.z)).filter(|(_, inside)| !inside);
-        let ground = near.or_else(|| cast(Vector::new(v.x, top + FAR_ABOVE, v.z)));
-        if let Some((y, _)) = ground {
-            lift = lift.max(y - v.y);
+        let ground =
+            crate::ground::land_column(&grounds, v.x, v.z, top + 1e-3, 2.0 * FAR_ABOVE, FAR_ABOVE);
+        if let Some(hit) = ground {
+            lift = lift.max(hit.point.y - v.y);
         }
     }
     lift
