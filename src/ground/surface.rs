@@ -6,6 +6,7 @@
 //! `TriMesh`, ...) at a pose. The rapier layer answers it with rapier's query pipeline.
 
 use crate::math::{Pose, Real, Rotation, Vector, UP};
+use parry3d::bounding_volume::Aabb;
 use parry3d::query::{Ray, RayCast};
 use parry3d::shape::{HeightField, SharedShape, TriMesh};
 
@@ -67,6 +68,15 @@ pub trait SlidingSurface {
         0
     }
 
+    /// The box the whole ground lies in, world space, m; `None` is unbounded or not known (a
+    /// plane, a surface that does not say: the default). A point below the box's bottom and
+    /// falling can never meet the ground again: the pipeline freezes a blob whose every point
+    /// is there as having left the world. [`ParrySurface`] gives its shape's box (a
+    /// heightfield's, a TriMesh's; a half-space is unbounded).
+    fn bounds(&self) -> Option<Aabb> {
+        None
+    }
+
     /// The hit below `origin` (what [`cast_down`](Self::cast_down) gives with the same
     /// arguments), but only where the surface is provably one plane around it: `Some(hit)`
     /// promises that for every origin `o` at `origin`'s height within `radius` metres of it
@@ -97,6 +107,9 @@ impl<S: SlidingSurface + ?Sized> SlidingSurface for &S {
     fn revision(&self) -> u64 {
         (**self).revision()
     }
+    fn bounds(&self) -> Option<Aabb> {
+        (**self).bounds()
+    }
     fn obstacle(&self, from: Vector, to: Vector) -> Option<ObstacleHit> {
         (**self).obstacle(from, to)
     }
@@ -114,6 +127,9 @@ impl<S: SlidingSurface + ?Sized> SlidingSurface for Box<S> {
     }
     fn revision(&self) -> u64 {
         (**self).revision()
+    }
+    fn bounds(&self) -> Option<Aabb> {
+        (**self).bounds()
     }
     fn obstacle(&self, from: Vector, to: Vector) -> Option<ObstacleHit> {
         (**self).obstacle(from, to)
@@ -406,7 +422,22 @@ impl SlidingSurface for ParrySurface {
     fn revision(&self) -> u64 {
         self.revision
     }
+
+    fn bounds(&self) -> Option<Aabb> {
+        bounds_of(self.shape.as_ref(), &self.pose)
+    }
 }
+
+/// The box of a shape at a pose, or `None` when it is unbounded: a half-space's box (parry
+/// gives half of `Real::MAX` on each side) or any box past [`UNBOUNDED`] or not finite.
+pub(crate) fn bounds_of(shape: &dyn parry3d::shape::Shape, pose: &Pose) -> Option<Aabb> {
+    let aabb = shape.compute_aabb(pose);
+    let within = |v: Vector| crate::math::is_finite(v) && v.abs().max_element() < UNBOUNDED;
+    (within(aabb.mins) && within(aabb.maxs)).then_some(aabb)
+}
+
+/// A ground box reaching this far from the origin, m, is unbounded (a plane).
+pub(crate) const UNBOUNDED: Real = 1e15;
 
 #[cfg(test)]
 mod tests {

@@ -101,20 +101,13 @@ fn spawned_inside_the_terrain() {
     w.run(1.0, DT);
 }
 
-/// Blobs leaving the world (issue 12): a blob sliding down a 20 m, 30-degree slope runs off
-/// its edge (the lowest ground, y = -10 tan 30 = -5.77 m) and falls; the frame its last point
-/// passes `LEFT_WORLD_MARGIN` (50 m) below that ground, with no ground under any, it is frozen
-/// with a reason saying so, it costs nothing more (no sub-steps), and its volume ratio stays 1
-/// (not the hundreds an SV over falling points measured) to 600 s.
-#[test]
-fn a_blob_off_the_terrain_leaves_the_world() {
-    let ground = incline(20.0, 30.0);
-    let mut b = BlobBuilder::new(rest()).build(&ground).unwrap();
-    let floor = -10.0 * 30f32.to_radians().tan() - frf::pipeline::LEFT_WORLD_MARGIN;
+/// Runs `b` on `ground` for 600 s and returns when it left the world (s) and its highest
+/// point then (m), checking that once frozen it costs no sub-steps and reports its rest volume.
+fn run_until_left<S: SlidingSurface>(b: &mut Blob, ground: &S) -> Option<(f64, Real)> {
     let mut pipeline = FrfPipeline::new();
     let mut left = None;
     for frame in 1..=(600 * 60) {
-        let stats = pipeline.step(&mut b, &ground, G, DT).clone();
+        let stats = pipeline.step(b, ground, G, DT).clone();
         let ratio = b.volume() / b.rest().volume();
         match (b.status(), left) {
             (BlobStatus::Frozen { reason, time }, None) => {
@@ -136,12 +129,91 @@ fn a_blob_off_the_terrain_leaves_the_world() {
             (s, _) => assert!(left.is_none(), "came back: {s:?}"),
         }
     }
-    let (t, top) = left.expect("the blob never left the world");
+    left
+}
+
+/// The incline's heightfield seen only through `cast_down` and `below`: a ground that gives
+/// no bounds.
+struct Unbounded(ParrySurface);
+
+impl SlidingSurface for Unbounded {
+    fn cast_down(&self, origin: Vector, max_dist: Real) -> Option<SurfaceHit> {
+        self.0.cast_down(origin, max_dist)
+    }
+    fn below(&self, point: Vector) -> Option<SurfaceHit> {
+        self.0.below(point)
+    }
+}
+
+/// Blobs leaving the world (issue 12): a blob sliding down a 20 m, 30-degree slope runs off
+/// its edge (the ground's lowest point, the bottom of its box, y = -10 tan 30 = -5.77 m) and
+/// falls; the frame its last point passes `LEFT_BOUNDS_MARGIN` (1 m) below the ground's box,
+/// falling with no ground under any, it is frozen with a reason saying so, it costs nothing
+/// more (no sub-steps), and its volume ratio stays 1 (not the hundreds an SV over falling
+/// points measured) to 600 s. On a ground that gives no bounds, the floor is
+/// `LEFT_WORLD_MARGIN` (50 m) under the lowest ground the blob stood on.
+#[test]
+fn a_blob_off_the_terrain_leaves_the_world() {
+    let ground = incline(20.0, 30.0);
+    let bottom = -10.0 * 30f32.to_radians().tan();
+    let bounds = ground.bounds().expect("a heightfield is bounded");
+    assert!((bounds.mins.y - bottom).abs() < 1e-3, "{bounds:?}");
+    let mut b = BlobBuilder::new(rest()).build(&ground).unwrap();
+    let (t, top) = run_until_left(&mut b, &ground).expect("the blob never left the world");
+    let floor = bottom - frf::pipeline::LEFT_BOUNDS_MARGIN;
     eprintln!("left the world at t = {t:.3} s, its highest point at y = {top:.3} m");
-    // Frozen the frame the last point passed the floor: at ~31 m/s, within 1 m of it.
+    // Frozen the frame the last point passed the floor: at ~10 m/s, within 0.5 m of it.
     assert!(
-        top < floor && top > floor - 1.0,
+        top < floor && top > floor - 0.5,
         "top {top} m, floor {floor} m"
     );
-    assert!(t < 60.0, "left at t = {t} s");
+    assert!(t < 10.0, "left at t = {t} s");
+
+    let ground = Unbounded(incline(20.0, 30.0));
+    let mut b = BlobBuilder::new(rest()).build(&ground).unwrap();
+    let (t2, top) = run_until_left(&mut b, &ground).expect("never left the unbounded world");
+    // The lowest ground it stood on is the slope's foot, less a point's spacing.
+    let floor = bottom - frf::pipeline::LEFT_WORLD_MARGIN;
+    eprintln!("unbounded: left at t = {t2:.3} s, its highest point at y = {top:.3} m");
+    assert!(
+        top < floor && top > floor - 1.5,
+        "top {top} m, floor {floor} m"
+    );
+    assert!(
+        t2 > t,
+        "left an unbounded world sooner ({t2} s) than a bounded one"
+    );
+}
+
+/// The ground's bounds: a heightfield's and a TriMesh's box, moved with the pose; a
+/// half-space (a plane) is unbounded.
+#[test]
+fn ground_bounds_are_the_shapes_box() {
+    use parry3d::shape::{HalfSpace, SharedShape};
+    let hf = incline(20.0, 30.0);
+    let b = hf.bounds().unwrap();
+    assert!(
+        (b.maxs.x - 10.0).abs() < 1e-4 && (b.mins.z + 10.0).abs() < 1e-4,
+        "{b:?}"
+    );
+    let mesh = terrain::trimesh(
+        vec![
+            Vector::new(-1.0, 2.0, -1.0),
+            Vector::new(1.0, 2.0, -1.0),
+            Vector::new(0.0, 3.0, 1.0),
+        ],
+        vec![[0, 2, 1]],
+    )
+    .unwrap();
+    let moved = ParrySurface::new(
+        SharedShape::new(mesh),
+        Pose::from_translation(Vector::new(0.0, -5.0, 0.0)),
+    );
+    let b = moved.bounds().unwrap();
+    assert!(
+        (b.mins.y + 3.0).abs() < 1e-5 && (b.maxs.y + 2.0).abs() < 1e-5,
+        "{b:?}"
+    );
+    let plane = ParrySurface::new(SharedShape::new(HalfSpace::new(Vector::Y)), Pose::IDENTITY);
+    assert!(plane.bounds().is_none());
 }
