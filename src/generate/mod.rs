@@ -79,19 +79,16 @@ pub fn cap_ring_counts(rings: usize, vertex_count: usize) -> Vec<usize> {
     ring_counts(rings, vertex_count)
 }
 
-/// The most vertices a generated cap may have: a million control points is far past real
-/// time, and the bound keeps a mistyped count from exhausting memory or time.
-pub const MAX_CAP_POINTS: usize = 1_000_000;
-
-/// The most rings a generated cap may have: [`MAX_CAP_POINTS`] holds at most about 816 rings
-/// of at least 3 vertices each.
-pub const MAX_CAP_RINGS: usize = 1_000;
+/// The most rings a generated cap may have: the most that [`crate::blob::MAX_BLOB_POINTS`]
+/// vertices fill with at least 3 vertices on the innermost ring (`3 r (r + 1) / 2 + 1`
+/// vertices at least; 258 rings for 100 000).
+pub const MAX_CAP_RINGS: usize = 250;
 
 /// Whether [`cap_ring_counts`] can give `rings` rings of at least 3 vertices from
-/// `vertex_count` vertices, within [`MAX_CAP_RINGS`] and [`MAX_CAP_POINTS`].
+/// `vertex_count` vertices, within [`MAX_CAP_RINGS`] and [`crate::blob::MAX_BLOB_POINTS`].
 pub fn cap_fits(rings: usize, vertex_count: usize) -> bool {
     (1..=MAX_CAP_RINGS).contains(&rings)
-        && (1..=MAX_CAP_POINTS).contains(&vertex_count)
+        && (1..=crate::blob::MAX_BLOB_POINTS).contains(&vertex_count)
         && ring_counts(rings, vertex_count).iter().all(|&n| n >= 3)
 }
 

@@ -32,18 +32,121 @@ pub const LENGTH_RANGE: Range = Range::closed(1e-3, 1e5);
 /// stays finite in `f32`.
 pub const REAL_RANGE: Range = Range::closed(-1e4, 1e4);
 /// The most control points or SV vertices a blob read from a file may have (`cap.points`,
-/// `cap.control_points`, an OBJ fluid mesh's vertices): the paper's all-pairs repulsion
-/// costs n^2 pairs a step, 4e8 here, and a blob this size needs some 10 MB.
-pub const MAX_BLOB_POINTS: u64 = 20_000;
+/// `cap.control_points`, an OBJ fluid mesh's vertices): the one bound on a blob's size,
+/// [`crate::blob::MAX_BLOB_POINTS`], here as the file's count.
+pub const MAX_BLOB_POINTS: u64 = crate::blob::MAX_BLOB_POINTS as u64;
 /// A cap's vertex count (`cap.points`; `cap.control_points` may also be 0, "as many").
 pub const CAP_POINTS_RANGE: Range = Range::whole(4, MAX_BLOB_POINTS);
-/// A cap's ring count (`cap.rings`, `cap.control_rings`): 100 rings already need 12 600
-/// vertices.
-pub const CAP_RINGS_RANGE: Range = Range::whole(1, 100);
+/// A cap's ring count (`cap.rings`, `cap.control_rings`): at most
+/// [`crate::generate::MAX_CAP_RINGS`], the most rings [`MAX_BLOB_POINTS`] fill.
+pub const CAP_RINGS_RANGE: Range = Range::whole(1, crate::generate::MAX_CAP_RINGS as u64);
 
 /// A parametric terrain's samples per side (a terrain `.info`'s `samples_x`, `samples_z`):
 /// 2049 x 2049 heights are 16 MB, and the terrain builder's limit of 8193 would be 268 MB.
 pub const TERRAIN_SAMPLES_RANGE: Range = Range::whole(2, 2049);
+
+/// One bounded setting or size of a scene, config or terrain file.
+#[derive(Debug, Clone, Copy)]
+pub struct FileBound {
+    /// The key (or keys) it is read from.
+    pub keys: &'static str,
+    /// The unit, or "-".
+    pub unit: &'static str,
+    /// The allowed values.
+    pub range: Range,
+    /// What the bound keeps finite.
+    pub keeps: &'static str,
+}
+
+/// Every bound on what a scene, config or terrain file sets besides the fluid parameters (whose
+/// ranges are [`crate::params::PARAM_SPECS`]'s), with what each keeps bounded: the table
+/// [`markdown_table`] prints.
+pub const FILE_BOUNDS: &[FileBound] = &[
+    FileBound {
+        keys: "dt",
+        unit: "s",
+        range: DT_RANGE,
+        keeps: "at most 1e5 frames per simulated second",
+    },
+    FileBound {
+        keys: "duration",
+        unit: "s",
+        range: DURATION_RANGE,
+        keeps: "a run ends within a simulated day",
+    },
+    FileBound {
+        keys: "report_interval",
+        unit: "s",
+        range: REPORT_INTERVAL_RANGE,
+        keeps: "at most 10 000 reports per frame",
+    },
+    FileBound {
+        keys: "gravity",
+        unit: "m/s^2",
+        range: GRAVITY_RANGE,
+        keeps: "speeds and energies finite in f32",
+    },
+    FileBound {
+        keys: "blob.position, launch_position (each of x, y, z)",
+        unit: "m",
+        range: POSITION_RANGE,
+        keeps: "f32 still resolves a centimetre",
+    },
+    FileBound {
+        keys: "blob.velocity, launch_velocity (each of x, y, z)",
+        unit: "m/s",
+        range: VELOCITY_RANGE,
+        keeps: "speeds and energies finite in f32",
+    },
+    FileBound {
+        keys: "terrain.size, terrain.width, cap.radius, cap.height, size_x, size_z",
+        unit: "m",
+        range: LENGTH_RANGE,
+        keeps: "shapes finite in f32",
+    },
+    FileBound {
+        keys: "other terrain reals (heights, curvatures, amplitudes, ...)",
+        unit: "-",
+        range: REAL_RANGE,
+        keeps: "terrain heights finite in f32",
+    },
+    FileBound {
+        keys: "cap.points, cap.control_points, an OBJ fluid mesh's vertices",
+        unit: "-",
+        range: CAP_POINTS_RANGE,
+        keeps: "memory (some 100 MB a blob) and a step's time (O(n) with the grid)",
+    },
+    FileBound {
+        keys: "cap.rings, cap.control_rings",
+        unit: "-",
+        range: CAP_RINGS_RANGE,
+        keeps: "the most rings that many points fill",
+    },
+    FileBound {
+        keys: "samples_x, samples_z (a parametric terrain)",
+        unit: "-",
+        range: TERRAIN_SAMPLES_RANGE,
+        keeps: "at most 16 MB of heights",
+    },
+    FileBound {
+        keys: "any text file (config, .info, .scene, OBJ)",
+        unit: "bytes",
+        range: Range::whole(0, crate::io::text::MAX_TEXT_BYTES),
+        keeps: "a file is read in bounded memory and time",
+    },
+];
+
+/// [`FILE_BOUNDS`] as a Markdown table (keys, unit, range, what the bound keeps bounded).
+pub fn markdown_table() -> String {
+    let mut out = String::from("| keys | unit | range | keeps |\n|---|---|---|---|\n");
+    for b in FILE_BOUNDS {
+        out.push_str(&format!(
+            "| {} | {} | {} | {} |\n",
+            b.keys, b.unit, b.range, b.keeps
+        ));
+    }
+    out
+}
 
 /// A number in `range`; `1/60` style fractions are accepted.
 pub(crate) fn bounded(f: &ConfigFile, l: &ConfigLine, range: Range) -> Result<Real, ConfigError> {
@@ -134,4 +237,21 @@ pub(crate) fn count(f: &ConfigFile, l: &ConfigLine) -> Result<usize, ConfigError
     l.value
         .parse::<usize>()
         .map_err(|_| value_error(f, l, "expected a whole number"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every file bound is finite at both ends (a value past it is refused), and the table
+    /// has one row per bound.
+    #[test]
+    fn every_file_bound_is_finite() {
+        for b in FILE_BOUNDS {
+            for far in [1e30, -1e30] {
+                assert!(!b.range.contains(far), "{} accepts {far}", b.keys);
+            }
+        }
+        assert_eq!(markdown_table().lines().count(), FILE_BOUNDS.len() + 2);
+    }
 }

@@ -179,7 +179,8 @@ fn struct_literal_huge_point_mass_is_refused_or_held() {
 /// time is refused with a typed error at once, and the bounds themselves are accepted.
 #[test]
 fn cap_sizes_past_the_bounds_are_refused() {
-    use frf::generate::{MAX_CAP_POINTS, MAX_CAP_RINGS};
+    use frf::blob::MAX_BLOB_POINTS as MAX_CAP_POINTS;
+    use frf::generate::MAX_CAP_RINGS;
     let start = std::time::Instant::now();
     for (rings, points) in [
         (MAX_CAP_RINGS + 1, MAX_CAP_POINTS),

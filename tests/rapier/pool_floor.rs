@@ -1,0 +1,136 @@
+//! The issue's scene of the energy fault (issue 11): a steel ball sinking through a calibrated
+//! pool, a lake 2.3 m deep in a basin with 30-degree sides, onto its floor. It was kicked up
+//! there: a 58 rad/s spin, 5.4 m/s, about four times the kinetic energy it arrived with,
+//! rising 0.25-0.34 m (the same ball on the same floor without fluid does not bounce).
+
+use frf::rapier::{BlobSet, FluidBlobBuilder, FluidPipeline};
+use frf::{FluidParams, RestShape, Vector};
+use rapier3d::prelude::*;
+use std::sync::Arc;
+
+/// The Stokes test's basin (tests/calibration/stokes.rs): a flat floor out to r = 4 m, then
+/// sides rising at 30 degrees (softplus-joined); the floor is y = 0 in the middle.
+fn basin_world() -> PhysicsWorld {
+    let mut world = PhysicsWorld::default();
+    let softplus = |u: f32| if u > 20.0 { u } else { u.exp().ln_1p() };
+    let basin = frf::terrain::heightfield_from_fn(40.0, 40.0, 129, 129, move |x, z| {
+        let r = (x * x + z * z).sqrt();
+        30f32.to_radians().tan() * (softplus(r - 4.0) - softplus(-4.0))
+    })
+    .unwrap();
+    world.insert_collider(ColliderBuilder::new(SharedShape::new(basin)), None);
+    world
+}
+
+/// A calibrated lake of fluid (`rho_f` kg/m^3, `mu` Pa s), 252 m^3 on 800 points, settled for
+/// 5 s in the basin; the top of its surface, m.
+fn lake(world: &mut PhysicsWorld, rho_f: f32, mu: f32) -> (BlobSet, FluidPipeline, f32) {
+    let p = FluidParams {
+        density: rho_f,
+        viscosity: mu,
+        yield_stress: 0.0,
+        model: frf::params::ModelKind::Calibrated,
+        ..FluidParams::default()
+    };
+    let mut blobs = BlobSet::new();
+    blobs
+        .insert(
+            FluidBlobBuilder::new(Arc::new(RestShape::cap(7.0, 2.5, 14, 800).unwrap()))
+                .params(p)
+                .translation(Vector::new(0.0, 0.05, 0.0)),
+            world,
+        )
+        .unwrap();
+    let mut fluid = FluidPipeline::new();
+    for _ in 0..300 {
+        fluid.step(world, &mut blobs);
+    }
+    let (_, b) = blobs.iter().next().unwrap();
+    let top = b
+        .sliding()
+        .expect("the lake landed")
+        .surface_vertices()
+        .iter()
+        .map(|v| v.y)
+        .fold(f32::MIN, f32::max);
+    (blobs, fluid, top)
+}
+
+/// What the ball did once it first touched the floor (its centre within 1 cm of R): the
+/// highest its centre rose above R (m), its fastest spin (rad/s) and speed (m/s) after that,
+/// and its speed when it arrived.
+#[derive(Debug)]
+struct OnFloor {
+    rise: f32,
+    spin: f32,
+    speed: f32,
+    arrival: f32,
+}
+
+/// A steel ball (7800 kg/m^3) of radius `r` let go just above the lake's middle, followed for
+/// `seconds` at 1/60 s.
+fn sink_onto_the_floor(rho_f: f32, mu: f32, r: f32, seconds: f32) -> OnFloor {
+    let mut world = basin_world();
+    let (mut blobs, mut fluid, top) = lake(&mut world, rho_f, mu);
+    let ball = world.insert_body(RigidBodyBuilder::dynamic().translation(Vector::new(
+        0.05,
+        top + r + 0.05,
+        0.02,
+    )));
+    world.insert_collider(ColliderBuilder::ball(r).density(7800.0), Some(ball));
+    let mut on: Option<OnFloor> = None;
+    for step in 0..(60.0 * seconds) as usize {
+        fluid.step(&mut world, &mut blobs);
+        let rb = &world.bodies[ball];
+        let y = rb.translation().y - r;
+        match on.as_mut() {
+            None if y < 0.01 => {
+                on = Some(OnFloor {
+                    rise: y,
+                    spin: rb.angvel().length(),
+                    speed: 0.0,
+                    arrival: rb.linvel().length(),
+                })
+            }
+            None => {}
+            Some(o) => {
+                o.rise = o.rise.max(y);
+                o.spin = o.spin.max(rb.angvel().length());
+                o.speed = o.speed.max(rb.linvel().length());
+            }
+        }
+        if step % 60 == 0 {
+            eprintln!(
+                "pool floor: t {:.1} s, ball bottom {y:.3} m, v {:.3} m/s, w {:.3} rad/s",
+                step as f32 / 60.0,
+                rb.linvel().length(),
+                rb.angvel().length()
+            );
+        }
+    }
+    on.expect("the ball never reached the floor")
+}
+
+/// The issue's scene: a 0.25 m steel ball through the 2.3 m glue lake (2000 Pa s, sinking at
+/// Stokes' 0.45 m/s), and through a runny one (20 Pa s, arriving fast): once it has touched
+/// the floor it stays on it (its bottom never more than 1 cm off it), does not spin up (under
+/// 1 rad/s) and never moves faster than it arrived.
+#[test]
+fn steel_ball_reaching_a_calibrated_pool_floor_stays_on_it() {
+    for (mu, seconds) in [(2000.0, 8.0), (20.0, 4.0)] {
+        let o = sink_onto_the_floor(1200.0, mu, 0.25, seconds);
+        eprintln!("pool floor, {mu} Pa s: {o:?}");
+        assert!(
+            o.rise < 0.01,
+            "{mu} Pa s: kicked up {} m off the floor",
+            o.rise
+        );
+        assert!(o.spin < 1.0, "{mu} Pa s: spun up to {} rad/s", o.spin);
+        assert!(
+            o.speed <= o.arrival.max(0.05) * 1.05,
+            "{mu} Pa s: {} m/s on the floor, arrived at {}",
+            o.speed,
+            o.arrival
+        );
+    }
+}
