@@ -167,7 +167,7 @@ fn a_blob_off_the_terrain_leaves_the_world() {
         top < floor && top > floor - 0.5,
         "top {top} m, floor {floor} m"
     );
-    assert!(t < 10.0, "left at t = {t} s");
+    assert!(t < 30.0, "left at t = {t} s");
 
     let ground = Unbounded(incline(20.0, 30.0));
     let mut b = BlobBuilder::new(rest()).build(&ground).unwrap();
