@@ -70,9 +70,10 @@ impl Blob {
     }
 
     /// Raises the head for energy fed into the fluid from outside: fluid arriving at `height`
-    /// m with `speed` m/s (a vent's mouth and its outflow speed, a prop's push). The head
-    /// never falls.
-    pub(crate) fn raise_head(&mut self, height: Real, speed: Real) {
+    /// m with `speed` m/s (a vent's mouth and its outflow speed, a prop's push). Whatever
+    /// gives the points speed other than gravity and the model's own forces calls this first,
+    /// or the pipeline holds them to the old bound. The head never falls.
+    pub fn raise_head(&mut self, height: Real, speed: Real) {
         if height.is_finite() {
             self.head.height = self.head.height.max(height);
         }

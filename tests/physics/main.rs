@@ -6,6 +6,7 @@
 //! Each test prints its measured numbers (run with `--nocapture` to see them).
 
 mod adhesion;
+mod basin;
 mod coarse_sc;
 mod common;
 mod determinism;

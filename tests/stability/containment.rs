@@ -179,12 +179,12 @@ fn struct_literal_huge_point_mass_is_refused_or_held() {
 /// time is refused with a typed error at once, and the bounds themselves are accepted.
 #[test]
 fn cap_sizes_past_the_bounds_are_refused() {
-    use frf::blob::MAX_BLOB_POINTS as MAX_CAP_POINTS;
+    use frf::blob::MAX_BLOB_POINTS;
     use frf::generate::MAX_CAP_RINGS;
     let start = std::time::Instant::now();
     for (rings, points) in [
-        (MAX_CAP_RINGS + 1, MAX_CAP_POINTS),
-        (7, MAX_CAP_POINTS + 1),
+        (MAX_CAP_RINGS + 1, MAX_BLOB_POINTS),
+        (7, MAX_BLOB_POINTS + 1),
         (usize::MAX, usize::MAX),
         (1 << 40, 201),
     ] {
@@ -197,5 +197,42 @@ fn cap_sizes_past_the_bounds_are_refused() {
     }
     // Refused without building anything: well under a second in a debug build.
     assert!(start.elapsed().as_secs_f64() < 1.0);
-    assert!(generate::cap_fits(MAX_CAP_RINGS / 2, MAX_CAP_POINTS));
+    assert!(generate::cap_fits(MAX_CAP_RINGS / 2, MAX_BLOB_POINTS));
+    // The ring bound is the most rings the point bound fills.
+    assert!(generate::cap_fits(MAX_CAP_RINGS, MAX_BLOB_POINTS));
+}
+
+/// The one bound on a blob's size holds for a rest shape built from any mesh too: the builder
+/// refuses a dome of 317 x 317 = 100 489 vertices (past `MAX_BLOB_POINTS`), naming the rest
+/// shape and the bound.
+#[test]
+fn a_rest_shape_past_the_point_bound_is_refused_at_build() {
+    let n = 317usize;
+    let at = |i: usize| -1.0 + 2.0 * i as Real / (n - 1) as Real;
+    let mut v = Vec::with_capacity(n * n);
+    for i in 0..n {
+        for j in 0..n {
+            let (x, z) = (at(i), at(j));
+            v.push(Vector::new(x, 0.5 * (1.0 - 0.5 * (x * x + z * z)), z));
+        }
+    }
+    let mut t = Vec::new();
+    for i in 0..n - 1 {
+        for j in 0..n - 1 {
+            let k = (i * n + j) as u32;
+            let n = n as u32;
+            t.extend([[k, k + 1, k + n], [k + 1, k + n + 1, k + n]]);
+        }
+    }
+    let rest = std::sync::Arc::new(RestShape::from_mesh(&v, &t, None).expect("a dome"));
+    assert!(rest.len() > frf::blob::MAX_BLOB_POINTS);
+    let ground = ParrySurface::heightfield(terrain::flat(20.0, 20.0, 0.0).unwrap());
+    let err = BlobBuilder::new(rest)
+        .build(&ground)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("rest shape") && err.contains("100000"),
+        "{err}"
+    );
 }

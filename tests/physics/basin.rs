@@ -1,0 +1,78 @@
+//! A calibrated pool in a basin with 30-degree sides (issue 11): it should come to rest.
+
+use crate::common::*;
+use frf::*;
+use std::sync::Arc;
+
+/// The basin of the Stokes and pool tests: a flat floor out to r = 4 m, then sides rising at
+/// 30 degrees (softplus-joined), 40 m across.
+fn basin() -> ParrySurface {
+    let softplus = |u: Real| if u > 20.0 { u } else { u.exp().ln_1p() };
+    hf(
+        terrain::heightfield_from_fn(40.0, 40.0, 129, 129, move |x, z| {
+            let r = (x * x + z * z).sqrt();
+            30f32.to_radians().tan() * (softplus(r - 4.0) - softplus(-4.0))
+        })
+        .unwrap(),
+    )
+}
+
+/// A lake of `params` (252 m^3 on 800 points, 2.3 m deep once settled) let go in the basin:
+/// its kinetic energy after every frame over `seconds` at 1/60 s, J.
+fn kinetic_energy(params: FluidParams, seconds: Real) -> Vec<Real> {
+    let ground = basin();
+    let mut blob = BlobBuilder::new(Arc::new(RestShape::cap(7.0, 2.5, 14, 800).unwrap()))
+        .params(params)
+        .position(Vector::new(0.0, 0.05, 0.0))
+        .build(&ground)
+        .unwrap();
+    let mut pipe = FrfPipeline::new();
+    (0..(seconds * 60.0) as usize)
+        .map(|_| {
+            pipe.step(&mut blob, &ground, G, DT);
+            blob.kinetic_energy()
+        })
+        .collect()
+}
+
+/// A calibrated pool in the 30-degree basin comes to rest: its kinetic energy falls under 1e-3
+/// of its peak within 30 s, for a glue (1200 kg/m^3, 2000 Pa s) and for honey.
+///
+/// FAILS, not fixed (ignored so the binary stays green; run with `--ignored`). Measured at
+/// 30 s: glue 2.8e-2 of the peak, flat since 15 s (a mean speed of 2 cm/s, the fastest points
+/// at 0.1-0.15 m/s near the foot of the sides, r = 3-5 m: currents the kernel's thickness on
+/// curved ground drives in a deep layer); honey 0.87-0.98 of the peak for 30 s, its surface
+/// swinging between 2.49 and 2.92 m (the layer's friction `3 mu u / h` is the steady
+/// parabola's, 130 s of viscous time at 2.3 m; a friction over the Stokes layer of the layer's
+/// wave time, tried, made honey decay with an e-folding of 21 s but broke the dam break's
+/// momentum budget, +660 %, and was dropped).
+#[test]
+#[ignore = "the calibrated pool in a basin does not come to rest yet (see the doc comment)"]
+fn calibrated_pool_in_basin_comes_to_rest() {
+    for (name, params) in [
+        (
+            "glue",
+            FluidParams {
+                density: 1200.0,
+                viscosity: 2000.0,
+                yield_stress: 0.0,
+                model: frf::params::ModelKind::Calibrated,
+                ..FluidParams::default()
+            },
+        ),
+        ("honey", FluidParams::preset(Material::Honey)),
+    ] {
+        let ke = kinetic_energy(params, 30.0);
+        let peak = ke.iter().copied().fold(0.0, Real::max);
+        let last = *ke.last().unwrap();
+        eprintln!(
+            "basin {name}: kinetic energy at 30 s {:.2e} of its peak",
+            last / peak
+        );
+        assert!(
+            last < 1e-3 * peak,
+            "{name}: {} of the peak at 30 s",
+            last / peak
+        );
+    }
+}
