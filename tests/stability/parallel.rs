@@ -71,6 +71,37 @@ mod with_rayon {
         }
     }
 
+    /// In a V-valley of slope 1, where SV's offsets are turned towards the mean normal to keep
+    /// the volume (from about 1.5 s on), a plain blob and a coarse SC driving a finer SV give
+    /// the serial bits on the threads after every one of 240 frames.
+    #[test]
+    fn the_offsets_turned_over_a_crease_in_parallel_are_bitwise_serial() {
+        let ground = field(12.0, 241, |x, _| x.abs());
+        for rest in [
+            Arc::new(RestShape::cap(1.0, 0.5, 7, 201).unwrap()),
+            Arc::new(RestShape::coarse_cap(1.0, 0.5, 14, 801, 7, 201).unwrap()),
+        ] {
+            let mut a = BlobBuilder::new(rest)
+                .position(Vector::new(-1.0, 5.0, 0.0))
+                .build(&ground)
+                .unwrap();
+            let mut b = a.clone();
+            let (mut pa, mut pb) = (FrfPipeline::new(), FrfPipeline::new());
+            for k in 0..240 {
+                pa.step(&mut a, &ground, G, DT);
+                pb.step_parallel(&mut b, &ground, G, DT);
+                assert!(
+                    a.control_points() == b.control_points()
+                        && a.surface_vertices() == b.surface_vertices()
+                        && a.volume().to_bits() == b.volume().to_bits(),
+                    "parallel differs after frame {k}"
+                );
+            }
+            let off = (a.volume() / a.rest().volume() - 1.0).abs();
+            assert!(off < 0.01, "volume off by {off}");
+        }
+    }
+
     /// Twelve blobs stepped side by side on rayon's threads end with the bits of stepping
     /// them one after the other.
     #[test]
