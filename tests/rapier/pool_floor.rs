@@ -137,3 +137,60 @@ fn steel_ball_reaching_a_calibrated_pool_floor_stays_on_it() {
         );
     }
 }
+
+/// The draft a ball of radius `r` and density `rho_s` floats at in fluid of `rho_f`: the depth
+/// `d` of the cap it sinks, of volume `pi d^2 (3R - d) / 3`, that weighs as much as the ball
+/// (bisection: the cap's volume rises with d on [0, 2R]), m.
+fn archimedes_draft(r: f32, rho_s: f32, rho_f: f32) -> f32 {
+    let wanted = rho_s / rho_f * 4.0 / 3.0 * r.powi(3);
+    let (mut lo, mut hi) = (0.0f32, 2.0 * r);
+    for _ in 0..60 {
+        let d = 0.5 * (lo + hi);
+        if d * d * (3.0 * r - d) / 3.0 < wanted {
+            lo = d;
+        } else {
+            hi = d;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// A light ball (300 kg/m^3, R = 0.15 m) let go on the glue lake in the 30-degree basin floats
+/// at its Archimedes draft within 15 % after 20 s, the surface taken as the lake's SV within
+/// 0.5 m of the ball (the props test's draft, in the basin's deep pool). Measured: 0.101 m
+/// against 0.098. (On a honey lake, which keeps sloshing, 0.157 against 0.089: not held yet.)
+#[test]
+fn light_ball_floats_at_its_draft_on_the_basin_lake() {
+    let (r, rho_s, rho_f) = (0.15, 300.0, 1200.0);
+    let mut world = basin_world();
+    let (mut blobs, mut fluid, top) = lake(&mut world, rho_f, 2000.0);
+    let (x, z) = (0.1, 0.05);
+    let ball =
+        world.insert_body(RigidBodyBuilder::dynamic().translation(Vector::new(x, top + r, z)));
+    world.insert_collider(ColliderBuilder::ball(r).density(rho_s), Some(ball));
+    for _ in 0..60 * 20 {
+        fluid.step(&mut world, &mut blobs);
+    }
+    let (_, pool) = blobs.iter().next().unwrap();
+    let near: Vec<f32> = pool
+        .sliding()
+        .unwrap()
+        .surface_vertices()
+        .iter()
+        .filter(|v| (v.x - x).hypot(v.z - z) < 0.5)
+        .map(|v| v.y)
+        .collect();
+    assert!(
+        near.len() > 3,
+        "{} surface vertices near the ball",
+        near.len()
+    );
+    let surface = near.iter().sum::<f32>() / near.len() as f32;
+    let draft = surface - (world.bodies[ball].translation().y - r);
+    let want = archimedes_draft(r, rho_s, rho_f);
+    eprintln!("basin lake: draft {draft:.4} m, Archimedes {want:.4} m, surface {surface:.3} m");
+    assert!(
+        (draft / want - 1.0).abs() < 0.15,
+        "draft {draft} m vs Archimedes {want} m"
+    );
+}
