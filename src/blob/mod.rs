@@ -14,9 +14,10 @@ pub(crate) use model_state::ModelState;
 /// The most control points, and the most SV vertices, one blob may have: the one bound on a
 /// blob's size, whether it comes from a file (`cap.points`, `cap.control_points`, an OBJ fluid
 /// mesh), a generated cap ([`RestShape::cap`]) or a builder ([`BlobBuilder::build`] refuses a
-/// larger rest shape). It keeps memory bounded (a blob of this size needs some 100 MB with its
-/// rest shape) and a step's time finite: the grid repulsion is O(n), about 30 ms a step here;
-/// the paper's all-pairs search is n^2 = 1e10 pairs, seconds a step.
+/// larger rest shape). It keeps memory bounded (measured, a blob of this size with its rest
+/// shape: about 30 MB in the paper's model, 70 MB in the calibrated one) and a step's
+/// time finite: the grid repulsion is O(n), 27 ms a step in a release build (136 ms in a debug
+/// one); the paper's all-pairs search is n^2 = 1e10 pairs, seconds a step.
 pub const MAX_BLOB_POINTS: usize = 100_000;
 
 use crate::blob::rest_shape::RestShape;

@@ -114,7 +114,7 @@ pub const FILE_BOUNDS: &[FileBound] = &[
         keys: "cap.points, cap.control_points, an OBJ fluid mesh's vertices",
         unit: "-",
         range: CAP_POINTS_RANGE,
-        keeps: "memory (some 100 MB a blob) and a step's time (O(n) with the grid)",
+        keeps: "memory (30 MB a blob in the paper's model, 70 MB in the calibrated) and a step's time (O(n) with the grid)",
     },
     FileBound {
         keys: "cap.rings, cap.control_rings",

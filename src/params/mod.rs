@@ -33,7 +33,7 @@
 //!   [`REPORT_INTERVAL_RANGE`](crate::io::bounds::REPORT_INTERVAL_RANGE),
 //!   [`MAX_BLOB_POINTS`](crate::blob::MAX_BLOB_POINTS), ...; all listed with what each
 //!   keeps bounded in [`FILE_BOUNDS`](crate::io::bounds::FILE_BOUNDS)): a blob has at most
-//!   100 000 points whether read from a file, generated or built (some 100 MB, and a bounded
+//!   100 000 points whether read from a file, generated or built (30 to 70 MB, and a bounded
 //!   time per step), a parametric terrain at
 //!   most 2049 x 2049 samples (16 MB of heights), an OBJ vertex coordinates within
 //!   [`MAX_COORDINATE`](crate::io::obj::MAX_COORDINATE).
