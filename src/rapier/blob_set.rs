@@ -7,7 +7,9 @@ use super::spawn::{self, InsertError};
 use crate::math::Real;
 use crate::Vector;
 use rapier3d::data::{Arena, Index};
-use rapier3d::prelude::{ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder};
+use rapier3d::prelude::{
+    ColliderBuilder, ColliderHandle, ColliderSet, PhysicsWorld, RigidBodyBuilder, RigidBodySet,
+};
 
 /// A blob's handle in a [`BlobSet`]: stays valid until the blob is removed, and is never
 /// reused for another blob (rapier's generational [`Index`]).
@@ -144,6 +146,43 @@ impl BlobSet {
             handoff: None,
         };
         Ok(BlobHandle(self.blobs.insert(blob)))
+    }
+
+    /// [`BlobSet::insert`] into rapier's separate sets instead of a [`PhysicsWorld`].
+    pub fn insert_with_sets(
+        &mut self,
+        builder: FluidBlobBuilder,
+        bodies: &mut RigidBodySet,
+        colliders: &mut ColliderSet,
+    ) -> Result<BlobHandle, InsertError> {
+        let mut world = PhysicsWorld::default();
+        std::mem::swap(bodies, &mut world.bodies);
+        std::mem::swap(colliders, &mut world.colliders);
+        let inserted = self.insert(builder, &mut world);
+        std::mem::swap(bodies, &mut world.bodies);
+        std::mem::swap(colliders, &mut world.colliders);
+        inserted
+    }
+
+    /// [`BlobSet::remove`] from rapier's separate sets.
+    pub fn remove_with_sets(
+        &mut self,
+        handle: BlobHandle,
+        sets: &mut super::RapierSets<'_>,
+    ) -> Option<FluidBlob> {
+        let blob = self.blobs.remove(handle.0)?;
+        if let State::Flying { body, .. } = blob.state {
+            sets.bodies.remove(
+                body,
+                sets.islands,
+                sets.colliders,
+                sets.impulse_joints,
+                sets.multibody_joints,
+                sets.soft_bodies,
+                true,
+            );
+        }
+        Some(blob)
     }
 
     /// Removes a blob, and its rigid body if it is flying. Its handle is dead afterwards.

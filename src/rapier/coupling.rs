@@ -34,6 +34,8 @@ pub struct PropForces {
 /// How much of a blob a collider displaces, and where.
 pub(crate) struct Immersion {
     pub volume: Real,
+    /// The largest height of fluid over the collider's bottom, m.
+    pub depth: Real,
     pub centre: Vector,
     pub fluid_velocity: Vector,
     /// The control points of the fluid it cuts, with their weights (summing to 1).
@@ -79,6 +81,7 @@ pub(crate) fn immersion(blob: &Blob, collider: &Collider) -> Option<Immersion> {
     let cell = wx * wz;
     let span = aabb.maxs.y - aabb.mins.y + 2.0;
     let (mut volume, mut moment, mut vel) = (0.0, Vector::ZERO, Vector::ZERO);
+    let mut depth: Real = 0.0;
     let mut weights: Vec<(usize, Real)> = Vec::new();
     for a in 0..GRID {
         for b in 0..GRID {
@@ -115,6 +118,7 @@ pub(crate) fn immersion(blob: &Blob, collider: &Collider) -> Option<Immersion> {
                 continue;
             }
             let dv = cell * overlap;
+            depth = depth.max(overlap);
             volume += dv;
             moment += Vector::new(x, 0.5 * (hi.min(s_top) + lo.max(s_bot)), z) * dv;
             vel += lerp(&|i| hs[i]) * dv;
@@ -136,6 +140,7 @@ pub(crate) fn immersion(blob: &Blob, collider: &Collider) -> Option<Immersion> {
     }
     Some(Immersion {
         volume,
+        depth,
         centre: moment / volume,
         fluid_velocity: vel / volume,
         points,
@@ -143,7 +148,7 @@ pub(crate) fn immersion(blob: &Blob, collider: &Collider) -> Option<Immersion> {
 }
 
 /// Barycentric weights of (x, z) in the horizontal projection of triangle (p, q, r), if inside.
-fn barycentric(x: Real, z: Real, p: Vector, q: Vector, r: Vector) -> Option<[Real; 3]> {
+pub(super) fn barycentric(x: Real, z: Real, p: Vector, q: Vector, r: Vector) -> Option<[Real; 3]> {
     let det = (q.x - p.x) * (r.z - p.z) - (r.x - p.x) * (q.z - p.z);
     if det.abs() < 1e-12 {
         return None;

@@ -35,19 +35,32 @@ mod arrival;
 mod blob_set;
 mod builder;
 mod coupling;
+mod coupling_stage;
+mod events;
 mod fluid_blob;
+mod fluid_index;
 mod ground_watch;
 mod pipeline;
 mod prop_forces;
+mod queries;
 mod query_surface;
+mod retune;
 mod scene_world;
+mod sensing;
+mod sets;
 mod spawn;
 
 pub use blob_set::{BlobHandle, BlobSet, LeftWorld, WorldBound};
 pub use builder::FluidBlobBuilder;
 pub use coupling::PropForces;
+pub use events::{
+    ContactPhase, FluidChannelCollector, FluidContact, FluidEvent, FluidEventHandler,
+};
 pub use fluid_blob::{FluidBlob, Handoff, Phase};
 pub use pipeline::{FluidPipeline, GroundFilter};
+pub use queries::{FluidInBox, FluidPoint, FluidQueries, FluidRayHit};
 pub use query_surface::QuerySurface;
+pub use retune::SetParamsError;
 pub use scene_world::SCENE_GROUND_FRICTION;
+pub use sets::RapierSets;
 pub use spawn::InsertError;

@@ -1,15 +1,19 @@
 //! One step of a rapier scene with blobs in it, stages in order: rapier's step (flight and
-//! props), impacts (hand-off to FRF), sliding (FRF on the query pipeline), and coupling (the
-//! fluid's forces on props, for the next step). The user calls [`FluidPipeline::step`] instead
-//! of rapier's: the order is the API's, not a convention.
+//! props), impacts (hand-off to FRF), sliding (FRF on the query pipeline), coupling (the
+//! fluid's forces on props, for the next step), the world bound (blobs that fell out leave),
+//! and the fluid's query index ([`FluidPipeline::queries`]). The user calls
+//! [`FluidPipeline::step`] instead of rapier's: the order is the API's, not a convention.
 
 use super::arrival::Arrival;
 use super::blob_set::{BlobHandle, BlobSet, LeftWorld};
 use super::coupling::{self, PropForces};
+use super::events::{FluidContact, FluidEvent, FluidEventHandler};
 use super::fluid_blob::{Handoff, State};
 use super::ground_watch::{is_ground, GroundWatch};
-use super::prop_forces::{immerse_props, prop_entry, push_props};
+use super::queries::FluidQueries;
 use super::query_surface::{collider_id, collider_of, QuerySurface};
+use super::sensing::Sensing;
+use super::sets::{RapierSets, Scratch};
 use crate::math::{Real, Vector};
 use crate::pipeline::FrfPipeline;
 use rapier3d::prelude::{
@@ -54,15 +58,20 @@ pub struct FluidPipeline {
     collider_count: usize,
     watch: GroundWatch,
     left: Vec<LeftWorld>,
-    prop_forces: Vec<PropForces>,
+    pub(super) prop_forces: Vec<PropForces>,
     others: Vec<Vector>,
     others_velocity: Vec<Vector>,
-    applied: Vec<(RigidBodyHandle, Vector, Vector)>,
+    pub(super) applied: Vec<(RigidBodyHandle, Vector, Vector)>,
     /// The immersed props' motion over the step under way (see `coupling::plan`).
-    plans: Vec<coupling::Plan>,
+    pub(super) plans: Vec<coupling::Plan>,
     /// Drag over the last step (collider, mean force N), once the step has moved the props.
-    drags: Vec<(ColliderHandle, Vector)>,
+    pub(super) drags: Vec<(ColliderHandle, Vector)>,
     last_frf_us: f64,
+    queries: FluidQueries,
+    sensing: Sensing,
+    events: Vec<FluidEvent>,
+    contacts: Vec<FluidContact>,
+    scratch: Scratch,
 }
 
 impl Default for FluidPipeline {
@@ -83,6 +92,11 @@ impl Default for FluidPipeline {
             plans: Vec::new(),
             drags: Vec::new(),
             last_frf_us: 0.0,
+            queries: FluidQueries::default(),
+            sensing: Sensing::default(),
+            events: Vec::new(),
+            contacts: Vec::new(),
+            scratch: Scratch::default(),
         }
     }
 }
@@ -123,6 +137,46 @@ impl FluidPipeline {
     /// Takes the blobs that left the world in the last step.
     pub fn take_left_world(&mut self) -> Vec<LeftWorld> {
         std::mem::take(&mut self.left)
+    }
+
+    /// The fluid's point, ray and box queries, as the last step left the blobs (its last
+    /// stage rebuilds them).
+    pub fn queries(&self) -> &FluidQueries {
+        &self.queries
+    }
+
+    /// Watches a collider (a character's capsule, a sensor volume): each step then reports
+    /// its contacts with the fluid ([`FluidPipeline::contacts`]), entering, staying and
+    /// leaving, with the immersed depth and volume. A collider removed from the scene stops
+    /// being watched (its contacts end with a `Leave`).
+    pub fn watch(&mut self, collider: ColliderHandle) {
+        self.sensing.watch(collider);
+    }
+
+    /// Stops watching a collider (no `Leave` is reported); false if it was not watched.
+    pub fn unwatch(&mut self, collider: ColliderHandle) -> bool {
+        self.sensing.unwatch(collider)
+    }
+
+    /// The watched colliders, by handle.
+    pub fn watched(&self) -> &[ColliderHandle] {
+        self.sensing.watched()
+    }
+
+    /// The blobs' events of the last step, in the order of
+    /// [`FluidPipeline::step_with_handlers`].
+    pub fn events(&self) -> &[FluidEvent] {
+        &self.events
+    }
+
+    /// The watched colliders' contacts with the fluid in the last step, by collider then blob.
+    pub fn contacts(&self) -> &[FluidContact] {
+        &self.contacts
+    }
+
+    /// Rebuilds the queries' index now, for blobs inserted or removed since the last step.
+    pub fn update_queries(&mut self, world: &PhysicsWorld, blobs: &BlobSet) {
+        self.queries.update(blobs, &world.bodies, &world.colliders);
     }
 
     /// Tells the sliding blobs that the ground changed in a way the step does not see by
@@ -178,10 +232,68 @@ impl FluidPipeline {
         self.time += dt as f64;
         self.prop_forces.clear();
         self.left.clear();
+        self.events.clear();
+        self.contacts.clear();
         self.last_frf_us = 0.0;
-        if blobs.is_empty() {
-            return;
+        if !blobs.is_empty() {
+            self.fluid_stages(world, blobs, &arriving, dt);
         }
+        // Stage 6: the events of the step (the blobs', then the watched colliders').
+        self.sensing.lifecycle(blobs, &mut self.events);
+        self.sensing
+            .contacts(&world.colliders, blobs, &mut self.contacts);
+        // Stage 7: the fluid as queries see it, once everything has moved.
+        self.update_queries(world, blobs);
+    }
+
+    /// [`FluidPipeline::step_with_events`], then the step's fluid events to `fluid_events`:
+    /// first the blobs' own ([`FluidEvent`]: landed, in handle order; left the world; then
+    /// fell asleep, woke or froze, in handle order), then the watched colliders' contacts
+    /// ([`FluidContact`], by collider handle, then blob handle). The same events stay
+    /// readable in [`FluidPipeline::events`] and [`FluidPipeline::contacts`] until the next
+    /// step.
+    pub fn step_with_handlers(
+        &mut self,
+        world: &mut PhysicsWorld,
+        blobs: &mut BlobSet,
+        hooks: &dyn PhysicsHooks,
+        events: &dyn EventHandler,
+        fluid_events: &dyn FluidEventHandler,
+    ) {
+        self.step_with_events(world, blobs, hooks, events);
+        for e in &self.events {
+            fluid_events.handle_fluid_event(e.clone());
+        }
+        for c in &self.contacts {
+            fluid_events.handle_fluid_contact(*c);
+        }
+    }
+
+    /// [`FluidPipeline::step_with_handlers`] on rapier's separate sets instead of a
+    /// [`PhysicsWorld`]: the same stages, the same bits.
+    pub fn step_with_sets(
+        &mut self,
+        mut sets: RapierSets<'_>,
+        blobs: &mut BlobSet,
+        hooks: &dyn PhysicsHooks,
+        events: &dyn EventHandler,
+        fluid_events: &dyn FluidEventHandler,
+    ) {
+        let mut scratch = std::mem::take(&mut self.scratch);
+        sets.with_world(&mut scratch.0, |world| {
+            self.step_with_handlers(world, blobs, hooks, events, fluid_events)
+        });
+        self.scratch = scratch;
+    }
+
+    /// Stages 2 to 5, when there are blobs.
+    fn fluid_stages(
+        &mut self,
+        world: &mut PhysicsWorld,
+        blobs: &mut BlobSet,
+        arriving: &[Arrival],
+        dt: Real,
+    ) {
         // A collider added or removed anywhere (a landed blob's body, a prop) also makes the
         // blobs sample again: what a swap keeping the count hides, the watch sees.
         let recount = world.colliders.len() != self.collider_count;
@@ -192,7 +304,7 @@ impl FluidPipeline {
         let mut blob_colliders: Vec<ColliderHandle> =
             blobs.iter().filter_map(|(_, b)| b.collider()).collect();
         blob_colliders.sort_unstable_by_key(|c| collider_id(*c));
-        self.land(world, blobs, &blob_colliders, &arriving);
+        self.land(world, blobs, &blob_colliders, arriving);
         if blobs.iter().any(|(_, b)| b.sliding().is_some()) {
             let start = std::time::Instant::now();
             let impulses = self.slide(world, blobs, &blob_colliders, dt);
@@ -202,7 +314,7 @@ impl FluidPipeline {
         self.bound(world, blobs);
     }
 
-    /// Last: the blobs under the world bound leave the set (see [`super::WorldBound`]).
+    /// Stage 5: the blobs under the world bound leave the set (see [`super::WorldBound`]).
     fn bound(&mut self, world: &mut PhysicsWorld, blobs: &mut BlobSet) {
         let Some(floor) = blobs.world_bound.floor(self.watch.lowest()) else {
             return;
@@ -224,6 +336,7 @@ impl FluidPipeline {
         for (handle, position) in below {
             if let Some(blob) = blobs.remove(handle, world) {
                 log::info!("frf: blob {handle:?} left the world at {position:?}");
+                self.events.push(FluidEvent::LeftWorld { blob: handle });
                 self.left.push(LeftWorld {
                     handle,
                     time: self.time,
@@ -302,6 +415,10 @@ impl FluidPipeline {
                         point_momentum: blob.velocities().iter().copied().sum::<Vector>() * m_point,
                     });
                     fb.state = State::Sliding(Box::new(blob));
+                    self.events.push(FluidEvent::Landed {
+                        blob: handle,
+                        velocity: linvel,
+                    });
                 }
                 Err(e) => log::warn!("frf: blob {handle:?} could not land yet: {e}"),
             }
@@ -406,92 +523,5 @@ impl FluidPipeline {
             }
         }
         impulses
-    }
-
-    /// After rapier's step: the immersed props moved with their planned mean velocities; they
-    /// get their true velocities back, and the fluid the drag's reaction, from how far each
-    /// prop really moved (a prop held by a contact drags nothing).
-    fn finish_plans(&mut self, world: &mut PhysicsWorld, blobs: &mut BlobSet, dt: Real) {
-        self.drags.clear();
-        for plan in self.plans.drain(..) {
-            let Some(rb) = world.bodies.get_mut(plan.body) else {
-                continue;
-            };
-            let moved = rb.center_of_mass() - plan.start;
-            let v = coupling::true_velocity(plan.linear_mean, plan.linear_end, rb.linvel());
-            let w = plan.angular_end + (rb.angvel() - plan.angular_mean);
-            rb.set_linvel(v, true);
-            rb.set_angvel(w, true);
-            for part in plan.parts {
-                // The drag's impulse over the step, -6 pi mu R (x - u dt), on the prop; the
-                // fluid it cuts gets it back, shared by weight.
-                let impulse = -(moved - part.fluid_velocity * dt) * part.rate;
-                self.drags.push((part.collider, impulse / dt));
-                let Some(State::Sliding(blob)) = blobs.get_mut(part.blob).map(|b| &mut b.state)
-                else {
-                    continue;
-                };
-                // Each point by the mass it stands for, so the fluid gets exactly the momentum
-                // the prop lost (the calibrated model's shares differ point to point).
-                for &(i, weight) in &part.points {
-                    blob.add_velocity(i, -impulse * (weight / blob.point_mass(i)));
-                }
-            }
-        }
-    }
-
-    /// Stage 4: the flow's pushes on the props (impulses), and the motion the fluid gives the
-    /// props inside it over rapier's next step: buoyancy and drag (Schiller-Naumann) integrated with
-    /// gravity in closed form (`coupling::plan`).
-    fn couple(
-        &mut self,
-        world: &mut PhysicsWorld,
-        blobs: &mut BlobSet,
-        blob_colliders: &[ColliderHandle],
-        impulses: Vec<(ColliderHandle, Vector, Vector)>,
-        dt: Real,
-    ) {
-        let mut forces: Vec<PropForces> = Vec::new();
-        push_props(world, &mut forces, impulses);
-        if !self.ground.moving_bodies {
-            for &(h, drag) in &self.drags {
-                if let Some(k) = prop_entry(&mut forces, world, h) {
-                    forces[k].drag += drag;
-                }
-            }
-            let soaks = immerse_props(world, blobs, blob_colliders, &mut forces);
-            self.apply_soaks(world, soaks, dt);
-        }
-        self.prop_forces = forces;
-    }
-
-    /// Buoyancy and drag on each immersed body: a drag plan rapier's step follows, or (no drag)
-    /// buoyancy as a force rapier integrates with gravity.
-    fn apply_soaks(&mut self, world: &mut PhysicsWorld, soaks: Vec<coupling::Soak>, dt: Real) {
-        let gravity = world.gravity;
-        for soak in soaks {
-            let Some(rb) = world.bodies.get_mut(soak.body) else {
-                continue;
-            };
-            let (body, buoyancy, torque) = (soak.body, soak.buoyancy, soak.torque);
-            match coupling::plan(rb, gravity, soak, dt) {
-                Some(plan) => {
-                    // rapier moves the body at the step's mean velocity, its gravity taken off
-                    // by a force (taken back after the step); buoyancy and drag are in the
-                    // plan.
-                    let weight = gravity * (rb.gravity_scale() * rb.mass());
-                    rb.add_force(-weight, true);
-                    self.applied.push((body, -weight, Vector::ZERO));
-                    rb.set_linvel(plan.linear_mean, true);
-                    rb.set_angvel(plan.angular_mean, true);
-                    self.plans.push(plan);
-                }
-                None => {
-                    rb.add_force(buoyancy, true);
-                    rb.add_torque(torque, true);
-                    self.applied.push((body, buoyancy, torque));
-                }
-            }
-        }
     }
 }

@@ -1,12 +1,15 @@
 //! Blobs in rapier scenes: flight, hand-off, sliding, props, many blobs, and scene edits.
 
+mod api;
 mod common;
 mod drag;
 mod energy;
+mod events;
 mod faults;
 mod flight;
 mod focus;
 mod lifecycle;
 mod planar;
 mod props;
+mod queries;
 mod sliding;
