@@ -6,7 +6,8 @@
 //! 2. ray casts ([`FluidQueries::cast_ray`]): straight down, and slanted at 45 degrees across
 //!    the scene;
 //! 3. box queries ([`FluidQueries::intersect_aabb`]) of a character's size (0.6 x 1.8 x 0.6 m);
-//! 4. the index's rebuild, the pipeline's last stage, per step.
+//! 4. the index's build, once per step at the first query after it (a step only marks it
+//!    stale; a game that never queries never pays for it).
 //!
 //! Each is timed on this thread's CPU clock (`CLOCK_THREAD_CPUTIME_ID`, so other processes on
 //! the core do not count) in batches; the median batch's time per query is reported. The
@@ -123,12 +124,14 @@ fn main() {
         // For a profiler: the rebuild alone.
         for _ in 0..300 {
             fluid.update_queries(&world, &blobs);
+            let _ = fluid.queries().intersect_point(&blobs, Vector::ZERO);
         }
         return;
     }
     let q: FluidQueries = fluid.queries().clone();
-    println!("index: {q:?}");
     let b = &blobs;
+    // Built here, not in the first timed batch.
+    let _ = q.intersect_point(b, Vector::ZERO);
     let (point_ns, hits) = time(batches, n, |p| q.intersect_point(b, p).is_some());
     println!(
         "point query: {point_ns:.0} ns median ({} of {n} points in the fluid)",
@@ -154,13 +157,18 @@ fn main() {
             .is_empty()
     });
     println!("box query (0.6 x 1.8 x 0.6 m): {box_ns:.0} ns median ({hits} hit)");
+    println!("index: {q:?}");
     let mut rebuild = Vec::new();
     for _ in 0..(if quick { 3 } else { 50 }) {
         let t = cpu_ns();
         fluid.update_queries(&world, &blobs);
+        let _ = fluid.queries().intersect_point(&blobs, Vector::ZERO);
         rebuild.push((cpu_ns() - t) as f64 / 1e3);
     }
-    println!("index rebuild (per step): {:.0} us median", median(rebuild));
+    println!(
+        "index build (once per step, at the first query): {:.0} us median",
+        median(rebuild)
+    );
     if quick {
         println!("quick run: nothing judged");
         return;

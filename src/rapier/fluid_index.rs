@@ -1,8 +1,8 @@
 //! The fluid's acceleration structure for queries, in two levels: a sparse grid over the
 //! horizontal plane holding each sliding blob's box, and in each blob a dense grid of its SC
 //! triangles (with the fluid's top over them), both built in linear time (counting, no sort
-//! of triangles) by the pipeline's last stage. The flying blobs' hulls are kept as they were
-//! at the end of the step. Everything is laid out in handle order, so every query visits its
+//! of triangles), at the first query after a step. The flying blobs' hulls are kept as the
+//! step left them. Everything is laid out in handle order, so every query visits its
 //! candidates in the same order on every run.
 
 use super::blob_set::{BlobHandle, BlobSet};
@@ -24,6 +24,38 @@ pub(super) struct FlyingHull {
     pub centre: Vector,
     pub mins: Vector,
     pub maxs: Vector,
+}
+
+/// The flying blobs' hulls as they are now, in handle order.
+pub(super) fn flying_hulls(
+    blobs: &BlobSet,
+    bodies: &RigidBodySet,
+    colliders: &ColliderSet,
+    out: &mut Vec<FlyingHull>,
+) {
+    out.clear();
+    for (handle, b) in blobs.iter() {
+        let State::Flying { body, collider } = &b.state else {
+            continue;
+        };
+        let (Some(rb), Some(co)) = (bodies.get(*body), colliders.get(*collider)) else {
+            continue;
+        };
+        let aabb = co.compute_aabb();
+        if !(aabb.mins.is_finite() && aabb.maxs.is_finite()) {
+            continue;
+        }
+        out.push(FlyingHull {
+            blob: handle,
+            shape: co.shared_shape().clone(),
+            pose: *co.position(),
+            linvel: rb.linvel(),
+            angvel: rb.angvel(),
+            centre: rb.center_of_mass(),
+            mins: aabb.mins,
+            maxs: aabb.maxs,
+        });
+    }
 }
 
 /// A dense grid over one blob's footprint: cell (i, k) holds `items[start[c]..start[c + 1]]`
@@ -55,8 +87,7 @@ pub(super) struct FluidIndex {
     pub top_cell: Real,
     pub top: Vec<(u64, u32)>,
     pub sliding: Vec<Indexed>,
-    pub flying: Vec<FlyingHull>,
-    /// The box of everything indexed, m (`None`: nothing).
+    /// The box of every sliding blob, m (`None`: none).
     pub bounds: Option<(Vector, Vector)>,
 }
 
@@ -209,89 +240,59 @@ impl LocalGrid {
 }
 
 impl FluidIndex {
-    /// Rebuilds the index from the blobs now (in handle order) and the flying bodies' poses.
-    /// A blob with non-finite geometry is left out (queries never return NaN).
-    pub fn rebuild(&mut self, blobs: &BlobSet, bodies: &RigidBodySet, colliders: &ColliderSet) {
-        self.top.clear();
-        self.sliding.clear();
-        self.flying.clear();
-        self.bounds = None;
+    /// The index of the sliding blobs now, in handle order. A blob with non-finite geometry
+    /// is left out (queries never return NaN).
+    pub fn build(blobs: &BlobSet) -> Self {
+        let mut ix = FluidIndex::default();
         let mut boxes: Vec<(Vector, Vector)> = Vec::new();
         for (handle, b) in blobs.iter() {
-            match &b.state {
-                State::Sliding(s) => {
-                    boxes.clear();
-                    for t in s.rest().triangles() {
-                        let Some(c) = prism(s, *t) else {
-                            boxes.push((Vector::NAN, Vector::NAN));
-                            continue;
-                        };
-                        boxes.push(bounds_of(&c));
-                    }
-                    let (Some(first), true) = (
-                        boxes.first(),
-                        boxes.iter().all(|b| b.0.is_finite() && b.1.is_finite()),
-                    ) else {
-                        continue;
-                    };
-                    let (lo, hi) = boxes
-                        .iter()
-                        .fold(*first, |(l, h), b| (l.min(b.0), h.max(b.1)));
-                    self.sliding.push(Indexed {
-                        blob: handle,
-                        mins: lo,
-                        maxs: hi,
-                        grid: LocalGrid::build(&boxes, lo, hi),
-                    });
-                }
-                State::Flying { body, collider } => {
-                    let (Some(rb), Some(co)) = (bodies.get(*body), colliders.get(*collider)) else {
-                        continue;
-                    };
-                    let aabb = co.compute_aabb();
-                    if !(aabb.mins.is_finite() && aabb.maxs.is_finite()) {
-                        continue;
-                    }
-                    self.flying.push(FlyingHull {
-                        blob: handle,
-                        shape: co.shared_shape().clone(),
-                        pose: *co.position(),
-                        linvel: rb.linvel(),
-                        angvel: rb.angvel(),
-                        centre: rb.center_of_mass(),
-                        mins: aabb.mins,
-                        maxs: aabb.maxs,
-                    });
+            let State::Sliding(s) = &b.state else {
+                continue;
+            };
+            boxes.clear();
+            for t in s.rest().triangles() {
+                match prism(s, *t) {
+                    Some(c) => boxes.push(bounds_of(&c)),
+                    None => boxes.push((Vector::NAN, Vector::NAN)),
                 }
             }
+            let finite = boxes.iter().all(|b| b.0.is_finite() && b.1.is_finite());
+            let Some(first) = boxes.first().filter(|_| finite) else {
+                continue;
+            };
+            let (lo, hi) = boxes
+                .iter()
+                .fold(*first, |(l, h), b| (l.min(b.0), h.max(b.1)));
+            ix.sliding.push(Indexed {
+                blob: handle,
+                mins: lo,
+                maxs: hi,
+                grid: LocalGrid::build(&boxes, lo, hi),
+            });
         }
         // Top cells as large as the largest blob, so a blob's box covers at most 2 x 2.
-        self.top_cell = self
+        ix.top_cell = ix
             .sliding
             .iter()
             .map(|s| (s.maxs.x - s.mins.x).max(s.maxs.z - s.mins.z))
             .fold(1e-3, Real::max);
-        for (slot, s) in self.sliding.iter().enumerate() {
-            let c = self.top_cell;
+        for (slot, s) in ix.sliding.iter().enumerate() {
+            let c = ix.top_cell;
             for i in cell_coord(s.mins.x, 0.0, c)..=cell_coord(s.maxs.x, 0.0, c) {
                 for k in cell_coord(s.mins.z, 0.0, c)..=cell_coord(s.maxs.z, 0.0, c) {
-                    self.top.push((key(i, k), slot as u32));
+                    ix.top.push((key(i, k), slot as u32));
                 }
             }
         }
         // Stable: within a cell, the slots stay in handle order.
-        self.top.sort_by_key(|e| e.0);
-        let all = self
-            .sliding
-            .iter()
-            .map(|s| (s.mins, s.maxs))
-            .chain(self.flying.iter().map(|f| (f.mins, f.maxs)));
-        for (lo, hi) in all {
-            self.bounds = Some(match self.bounds {
-                Some((l, h)) => (l.min(lo), h.max(hi)),
-                None => (lo, hi),
+        ix.top.sort_by_key(|e| e.0);
+        for s in &ix.sliding {
+            ix.bounds = Some(match ix.bounds {
+                Some((l, h)) => (l.min(s.mins), h.max(s.maxs)),
+                None => (s.mins, s.maxs),
             });
         }
+        ix
     }
 
     /// The sliding blobs (slots, in handle order) whose top cell is (i, k).

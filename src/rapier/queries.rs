@@ -8,12 +8,13 @@
 
 use super::blob_set::{BlobHandle, BlobSet};
 use super::fluid_blob::{Phase, State};
-use super::fluid_index::{cell_coord, column, prism, FluidIndex, FlyingHull};
+use super::fluid_index::{cell_coord, column, flying_hulls, prism, FluidIndex, FlyingHull};
 use crate::materials::MaterialProperties;
 use crate::math::{Real, Vector, UP};
 use rapier3d::parry::bounding_volume::Aabb;
 use rapier3d::parry::query::Ray;
 use rapier3d::prelude::{ColliderSet, RigidBodySet};
+use std::sync::OnceLock;
 
 /// The fluid at a point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -70,32 +71,31 @@ pub struct FluidInBox {
 /// seen until the next update.
 #[derive(Clone, Default)]
 pub struct FluidQueries {
-    index: FluidIndex,
+    flying: Vec<FlyingHull>,
+    /// The sliding blobs' index, built at the first query after an update (a game that does
+    /// not query pays nothing for it).
+    index: OnceLock<FluidIndex>,
 }
 
 impl std::fmt::Debug for FluidQueries {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let ix = self.index.get();
         f.debug_struct("FluidQueries")
-            .field("sliding", &self.index.sliding.len())
-            .field("flying", &self.index.flying.len())
-            .field("top_cell", &self.index.top_cell)
+            .field("flying", &self.flying.len())
+            .field("sliding", &ix.map(|ix| ix.sliding.len()))
+            .field("top_cell", &ix.map(|ix| ix.top_cell))
             .field(
                 "cells",
-                &self
-                    .index
-                    .sliding
-                    .iter()
-                    .map(|s| s.grid.nx * s.grid.nz)
-                    .sum::<i32>(),
+                &ix.map(|ix| {
+                    ix.sliding
+                        .iter()
+                        .map(|s| s.grid.nx * s.grid.nz)
+                        .sum::<i32>()
+                }),
             )
             .field(
                 "entries",
-                &self
-                    .index
-                    .sliding
-                    .iter()
-                    .map(|s| s.grid.entries())
-                    .sum::<usize>(),
+                &ix.map(|ix| ix.sliding.iter().map(|s| s.grid.entries()).sum::<usize>()),
             )
             .finish()
     }
@@ -110,9 +110,16 @@ const PAD: Real = 1e-4;
 const MAX_BOX_SAMPLES: usize = 64;
 
 impl FluidQueries {
-    /// Rebuilds the index from the blobs now and their flying bodies.
+    /// Takes the blobs as they are now: the flying bodies' hulls at once, the sliding blobs'
+    /// index at the next query.
     pub fn update(&mut self, blobs: &BlobSet, bodies: &RigidBodySet, colliders: &ColliderSet) {
-        self.index.rebuild(blobs, bodies, colliders);
+        flying_hulls(blobs, bodies, colliders, &mut self.flying);
+        self.index = OnceLock::new();
+    }
+
+    /// The sliding blobs' index, built now if this is the first query since the update.
+    fn index(&self, blobs: &BlobSet) -> &FluidIndex {
+        self.index.get_or_init(|| FluidIndex::build(blobs))
     }
 
     /// The fluid containing `point` (m), if any: where blobs overlap, the one whose surface
@@ -140,7 +147,7 @@ impl FluidQueries {
                 ));
             }
         });
-        for f in &self.index.flying {
+        for f in &self.flying {
             if !inside_box(point, f.mins, f.maxs) || !f.shape.contains_point(&f.pose, point) {
                 continue;
             }
@@ -169,7 +176,7 @@ impl FluidQueries {
         z: Real,
         mut found: impl FnMut(BlobHandle, Real, Real, Vector),
     ) {
-        let ix = &self.index;
+        let ix = self.index(blobs);
         let c = ix.top_cell;
         for slot in ix.top_slots(cell_coord(x, 0.0, c), cell_coord(z, 0.0, c)) {
             let entry = &ix.sliding[slot as usize];
@@ -194,7 +201,7 @@ impl FluidQueries {
     }
 
     fn sliding_blob<'a>(&self, blobs: &'a BlobSet, slot: u32) -> Option<&'a crate::Blob> {
-        let handle = self.index.sliding.get(slot as usize)?.blob;
+        let handle = self.index(blobs).sliding.get(slot as usize)?.blob;
         match &blobs.get(handle)?.state {
             State::Sliding(s) => Some(s),
             State::Flying { .. } => None,
@@ -226,7 +233,7 @@ impl FluidQueries {
             }
         }
         let mut best = self.cast_sliding(blobs, ray, max_toi);
-        for f in &self.index.flying {
+        for f in &self.flying {
             let toi_max = best.map_or(max_toi, |b| b.time_of_impact);
             let Some(hit) = f
                 .shape
@@ -251,7 +258,7 @@ impl FluidQueries {
     /// horizontal track from where it enters the fluid's box, and in each blob met there its
     /// own grid's cells along the ray.
     fn cast_sliding(&self, blobs: &BlobSet, ray: &Ray, max_toi: Real) -> Option<FluidRayHit> {
-        let ix = &self.index;
+        let ix = self.index(blobs);
         let (lo, hi) = ix.bounds?;
         let (t0, t1) = clip(
             ray,
@@ -286,7 +293,7 @@ impl FluidQueries {
         ray: &Ray,
         max_toi: Real,
     ) -> Option<FluidRayHit> {
-        let entry = &self.index.sliding[slot as usize];
+        let entry = &self.index(blobs).sliding[slot as usize];
         let s = self.sliding_blob(blobs, slot)?;
         let pad = Vector::splat(PAD);
         let (t0, t1) = clip(ray, entry.mins - pad, entry.maxs + pad, max_toi)?;
@@ -332,15 +339,20 @@ impl FluidQueries {
         if !(lo.is_finite() && hi.is_finite()) || lo.cmpgt(hi).any() {
             return out;
         }
-        let Some((flo, fhi)) = self.index.bounds else {
+        let ix = self.index(blobs);
+        let everything = ix
+            .bounds
+            .into_iter()
+            .chain(self.flying.iter().map(|f| (f.mins, f.maxs)))
+            .reduce(|(l, h), (l2, h2)| (l.min(l2), h.max(h2)));
+        let Some((flo, fhi)) = everything else {
             return out;
         };
         if lo.cmpgt(fhi).any() || hi.cmplt(flo).any() {
             return out;
         }
         // As fine as the finest blob grid in the box, at most MAX_BOX_SAMPLES a side.
-        let cell = self
-            .index
+        let cell = ix
             .sliding
             .iter()
             .filter(|s| !(s.mins.cmpgt(hi).any() || s.maxs.cmplt(lo).any()))
@@ -377,7 +389,7 @@ impl FluidQueries {
                 let x = lo.x + (a as Real + 0.5) * wx;
                 let z = lo.z + (b as Real + 0.5) * wz;
                 self.columns(blobs, x, z, |blob, bottom, top, _| add(blob, bottom, top));
-                for f in &self.index.flying {
+                for f in &self.flying {
                     let over = x >= f.mins.x && x <= f.maxs.x && z >= f.mins.z && z <= f.maxs.z;
                     if let Some((bottom, top)) = over.then(|| hull_column(f, x, z)).flatten() {
                         add(f.blob, bottom, top);
