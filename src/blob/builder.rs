@@ -36,6 +36,7 @@ const PLACEMENT_HEIGHT: Real = 1.0e4;
 /// ```
 #[must_use]
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BlobBuilder {
     pub(crate) rest: Arc<RestShape>,
     pub(crate) params: FluidParams,
@@ -43,8 +44,29 @@ pub struct BlobBuilder {
     velocity: Vector,
     angular_velocity: Vector,
     spin_centre: Vector,
+    #[cfg_attr(
+        feature = "serde",
+        serde(
+            serialize_with = "crate::rapier::snapshot::no_custom_law",
+            skip_deserializing
+        )
+    )]
     kernel: Option<Arc<dyn RepulsionKernel>>,
+    #[cfg_attr(
+        feature = "serde",
+        serde(
+            serialize_with = "crate::rapier::snapshot::no_custom_law",
+            skip_deserializing
+        )
+    )]
     adhesion: Option<Arc<dyn AdhesionLaw>>,
+    #[cfg_attr(
+        feature = "serde",
+        serde(
+            serialize_with = "crate::rapier::snapshot::no_custom_law",
+            skip_deserializing
+        )
+    )]
     redistribution: Option<Arc<dyn RedistributionLaw>>,
 }
 

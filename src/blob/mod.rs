@@ -20,6 +20,7 @@ use std::sync::Arc;
 
 /// Whether a blob is simulated.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum BlobStatus {
     /// Stepped normally.
     Active,
@@ -35,11 +36,24 @@ pub enum BlobStatus {
 
 /// A viscous mass on a sliding surface: control points P (on SC) and the visible surface SV.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Blob {
     pub(crate) rest: Arc<RestShape>,
     pub(crate) params: FluidParams,
+    #[cfg_attr(
+        feature = "serde",
+        serde(skip, default = "crate::rapier::snapshot::placeholder_kernel")
+    )]
     pub(crate) kernel: Arc<dyn RepulsionKernel>,
+    #[cfg_attr(
+        feature = "serde",
+        serde(skip, default = "crate::rapier::snapshot::placeholder_adhesion")
+    )]
     pub(crate) adhesion: Arc<dyn AdhesionLaw>,
+    #[cfg_attr(
+        feature = "serde",
+        serde(skip, default = "crate::rapier::snapshot::placeholder_redistribution")
+    )]
     pub(crate) redistribution: Arc<dyn RedistributionLaw>,
     pub(crate) sampler: Sampler,
     pub(crate) d_zero: Real,
@@ -62,6 +76,10 @@ pub struct Blob {
     pub(crate) time: f64,
     pub(crate) status: BlobStatus,
     /// The calibrated model's state (volume shares, thicknesses); `None` in the paper's model.
+    #[cfg_attr(
+        feature = "serde",
+        serde(with = "crate::rapier::snapshot::model_state")
+    )]
     pub(crate) calibrated: Option<Box<dyn ModelState>>,
     /// Asleep: steps skip it until something wakes it (see [`Blob::is_asleep`]).
     pub(crate) asleep: bool,

@@ -29,6 +29,7 @@ use std::sync::OnceLock;
 /// assert!((cap.volume() - 1.0).abs() < 0.06); // 2/3 pi R^2 h = 1.047 m^3, less the facets
 /// ```
 #[derive(Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RestShape {
     vertices: Vec<Vector>,
     base: Vec<Vector>,
@@ -40,6 +41,7 @@ pub struct RestShape {
     min_distance: Real,
     spacing: Real,
     radius: Real,
+    #[cfg_attr(feature = "serde", serde(skip))]
     mean_distance: OnceLock<Real>,
     /// The finer SV the control mesh drives, if there is one.
     surface: Option<SurfaceMesh>,
@@ -53,6 +55,7 @@ pub struct RestShape {
 /// edge (one weight negative), which still reproduce its rest projection exactly and keep it on
 /// any plane the three control points lie on.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SurfaceDriver {
     /// The control triangle's three control points.
     pub points: [u32; 3],
@@ -64,6 +67,7 @@ pub struct SurfaceDriver {
 
 /// A finer SV than the control mesh, with what the inverse setup derived for it.
 #[derive(Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct SurfaceMesh {
     vertices: Vec<Vector>,
     thickness: Vec<Real>,

@@ -10,6 +10,7 @@ use crate::params::{FluidParams, SlopeSampling};
 
 /// What was sampled of the ground under one control point.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Ground {
     /// The fitted plane's unit normal, up (the ray's hit normal with one ray).
     pub plane_normal: Vector,
@@ -21,6 +22,7 @@ pub(crate) struct Ground {
 
 /// Ray geometry shared by every point of a blob.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Sampler {
     ring: Vec<(Real, Real)>,
     mode: SlopeSampling,

@@ -49,6 +49,7 @@ use crate::math::Real;
 
 /// The repulsion kernel's shape (the paper's figure 20 is the linear one).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum KernelShape {
     /// `F(d) = F_max clamp((d0 - d)/(d0 - d_min), 0, 1)`: the paper's `NJ_OGL_FLUIDO_LIN`.
     Linear,
@@ -58,6 +59,7 @@ pub enum KernelShape {
 
 /// Where the repulsion falls to zero (`d0`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ZeroRepulsion {
     /// `d0 = zero_repulsion_factor x` the mean nearest-neighbour spacing at rest: a local
     /// kernel, so the blob settles at a finite radius and a neighbour grid is exact and O(n).
@@ -69,6 +71,7 @@ pub enum ZeroRepulsion {
 
 /// How the repulsion finds the pairs it sums.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum NeighbourSearch {
     /// Every pair, O(n^2): the paper's.
     AllPairs,
@@ -79,6 +82,7 @@ pub enum NeighbourSearch {
 
 /// How the velocity H is damped by the adhesion B.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum DampingRule {
     /// Exact exponential decay, `k = -ln(B)/reference_dt`:
     /// `H <- e^(-k dt) H + L (1 - e^(-k dt))/k`. The result does not depend on the frame rate.
@@ -92,6 +96,7 @@ pub enum DampingRule {
 
 /// How the downhill direction S is taken from the ground samples.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum SlopeRule {
     /// A least-squares plane through the samples; S is its steepest descent, zero where level.
     FittedPlane,
@@ -101,6 +106,7 @@ pub enum SlopeRule {
 
 /// How the SC normal N is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum NormalRule {
     /// The fitted plane's normal, oriented up, at the point's new position.
     FittedPlane,
@@ -112,6 +118,7 @@ pub enum NormalRule {
 
 /// How the ground around a point is sampled (steps 1 and 9).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum SlopeSampling {
     /// `sample_count` downward rays on a circle of `sample_radius`: the paper's.
     Ring,
@@ -122,6 +129,7 @@ pub enum SlopeSampling {
 
 /// The shape of the redistribution function `lambda = r(dy, y_P)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum RedistributionRule {
     /// The cosine curve, blended smoothly towards 1 as dy goes to 0 so a blob on flat ground
     /// keeps its rest shape.
@@ -133,6 +141,7 @@ pub enum RedistributionRule {
 
 /// Which model moves the control points.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ModelKind {
     /// The FRF model: the paper's unitless laws (repulsion, adhesion B, redistribution lambda),
     /// with the crate's fixes (see the README).

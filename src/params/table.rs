@@ -144,6 +144,7 @@ param_table! {
     /// p.set("max_repulsion", "3.0").unwrap();
     /// assert!(p.set("adhesion", "1.5").is_err()); // B lies in [0, 1]
     /// ```
+    #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
     #[derive(Debug, Clone, PartialEq)]
     pub struct FluidParams {
         /// Which model moves the points: the paper's or the calibrated one.

@@ -14,6 +14,7 @@ use rapier3d::prelude::{
 /// A blob's handle in a [`BlobSet`]: stays valid until the blob is removed, and is never
 /// reused for another blob (rapier's generational [`Index`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BlobHandle(pub(crate) Index);
 
 impl BlobHandle {
@@ -31,6 +32,7 @@ impl BlobHandle {
 /// Below which height a blob has left the world (it ran off the terrain and fell): it is taken
 /// out of the set and reported by [`super::FluidPipeline::left_world`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum WorldBound {
     /// This far below the lowest point of the ground colliders' boxes, m (the default: 50 m).
     /// A scene without ground has no bound.
@@ -74,7 +76,11 @@ pub struct LeftWorld {
 }
 
 /// The blobs of a scene. Iteration is in handle-index order, so stepping is deterministic.
+///
+/// With the `serde` feature it is saved and loaded whole (see `docs/GAME.md`, snapshots).
 #[derive(Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "super::snapshot::BlobSetData"))]
 pub struct BlobSet {
     blobs: Arena<FluidBlob>,
     /// Where blobs leave the world.
@@ -96,6 +102,12 @@ impl BlobSet {
     /// An empty set.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A set of these blobs (a loaded snapshot's).
+    #[cfg(feature = "serde")]
+    pub(crate) fn from_parts(blobs: Arena<FluidBlob>, world_bound: WorldBound) -> Self {
+        Self { blobs, world_bound }
     }
 
     /// How many blobs.

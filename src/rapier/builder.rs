@@ -10,6 +10,7 @@ use std::sync::Arc;
 /// the blob lands); this adds only the rigid body's velocities for the flight.
 #[must_use]
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FluidBlobBuilder {
     pub(crate) core: BlobBuilder,
     pub(crate) linvel: Vector,

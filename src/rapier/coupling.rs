@@ -15,6 +15,7 @@ use rapier3d::prelude::{Collider, ColliderHandle, Ray, RigidBody, RigidBodyHandl
 
 /// The fluid's forces on one prop over the last step.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PropForces {
     /// The prop's collider.
     pub collider: ColliderHandle,
@@ -191,6 +192,7 @@ pub(crate) fn drag_rates(
 
 /// A prop's share of one blob's drag: what the fluid gets back once the step has moved it.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct DragPart {
     pub blob: BlobHandle,
     pub collider: ColliderHandle,
@@ -220,6 +222,7 @@ pub(crate) struct Soak {
 /// A body's motion over the coming step, solved in closed form: the velocity rapier moves it
 /// with (the step's mean, its gravity taken off) and the one it ends with.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Plan {
     pub body: RigidBodyHandle,
     /// The centre of mass before the step, m.

@@ -11,6 +11,7 @@ use std::sync::mpsc::Sender;
 
 /// Something that happened to a blob during a step.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum FluidEvent {
     /// A flying blob touched the ground and handed off to the FRF model (its rigid body left
     /// the scene).
@@ -69,6 +70,7 @@ pub enum FluidEvent {
 
 /// Whether a watched collider's contact with a blob began, goes on or ended this step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ContactPhase {
     /// It is in the blob's fluid this step and was not the step before.
     Enter,
@@ -81,6 +83,7 @@ pub enum ContactPhase {
 
 /// A watched collider ([`super::FluidPipeline::watch`]) in a blob's fluid.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FluidContact {
     /// The collider.
     pub collider: ColliderHandle,

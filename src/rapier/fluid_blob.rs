@@ -17,6 +17,7 @@ pub enum Phase {
     Sliding,
 }
 
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) enum State {
     Flying {
         body: RigidBodyHandle,
@@ -26,6 +27,7 @@ pub(crate) enum State {
 }
 
 /// One blob of a [`super::BlobSet`].
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FluidBlob {
     pub(crate) spec: FluidBlobBuilder,
     pub(crate) state: State,
@@ -34,6 +36,7 @@ pub struct FluidBlob {
 
 /// What a blob brought to the ground when it landed.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Handoff {
     /// The pipeline's simulated time of the landing, s.
     pub time: f64,

@@ -48,6 +48,8 @@ mod retune;
 mod scene_world;
 mod sensing;
 mod sets;
+#[cfg(feature = "serde")]
+pub(crate) mod snapshot;
 mod spawn;
 
 pub use blob_set::{BlobHandle, BlobSet, LeftWorld, WorldBound};

@@ -24,6 +24,7 @@ use rapier3d::prelude::{
 /// Which colliders are ground that blobs land and slide on. The others (dynamic props) are
 /// obstacles the flow pushes, and bodies the fluid buoys up and drags.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct GroundFilter {
     /// Only colliders whose collision groups pass these (`None`: any).
     pub groups: Option<InteractionGroups>,
@@ -43,7 +44,11 @@ impl Default for GroundFilter {
 }
 
 /// Steps a rapier [`PhysicsWorld`] with the blobs of a [`BlobSet`].
+///
+/// With the `serde` feature it is saved and loaded with the scene (see `docs/GAME.md`,
+/// snapshots): a loaded pipeline steps on as the saved one would have, to the bit.
 #[derive(Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FluidPipeline {
     /// Which colliders are ground.
     pub ground: GroundFilter,
@@ -52,14 +57,23 @@ pub struct FluidPipeline {
     /// (`false`). Both give the same hits, to the bit; the pipeline's way costs 2-4 times as
     /// much per ray, and is kept to check that.
     pub focus_ground: bool,
+    #[cfg_attr(feature = "serde", serde(skip))]
     frf: FrfPipeline,
     time: f64,
     revision: u64,
     collider_count: usize,
+    /// Its look at the ground is not saved (it holds the shapes' addresses): a loaded
+    /// pipeline takes its first look without counting it as a change (`rewatch`).
+    #[cfg_attr(feature = "serde", serde(skip))]
     watch: GroundWatch,
+    #[cfg_attr(feature = "serde", serde(skip, default = "super::snapshot::yes"))]
+    rewatch: bool,
+    #[cfg_attr(feature = "serde", serde(skip))]
     left: Vec<LeftWorld>,
     pub(super) prop_forces: Vec<PropForces>,
+    #[cfg_attr(feature = "serde", serde(skip))]
     others: Vec<Vector>,
+    #[cfg_attr(feature = "serde", serde(skip))]
     others_velocity: Vec<Vector>,
     pub(super) applied: Vec<(RigidBodyHandle, Vector, Vector)>,
     /// The immersed props' motion over the step under way (see `coupling::plan`).
@@ -67,10 +81,12 @@ pub struct FluidPipeline {
     /// Drag over the last step (collider, mean force N), once the step has moved the props.
     pub(super) drags: Vec<(ColliderHandle, Vector)>,
     last_frf_us: f64,
+    #[cfg_attr(feature = "serde", serde(skip))]
     queries: FluidQueries,
     sensing: Sensing,
     events: Vec<FluidEvent>,
     contacts: Vec<FluidContact>,
+    #[cfg_attr(feature = "serde", serde(skip))]
     scratch: Scratch,
 }
 
@@ -84,6 +100,7 @@ impl Default for FluidPipeline {
             revision: 0,
             collider_count: 0,
             watch: GroundWatch::default(),
+            rewatch: false,
             left: Vec::new(),
             prop_forces: Vec::new(),
             others: Vec::new(),
@@ -298,7 +315,10 @@ impl FluidPipeline {
         // blobs sample again: what a swap keeping the count hides, the watch sees.
         let recount = world.colliders.len() != self.collider_count;
         self.collider_count = world.colliders.len();
-        if self.watch.update(world, &self.ground) || recount || self.ground.moving_bodies {
+        // A loaded pipeline's first look at the ground is no change.
+        let seen_change = self.watch.update(world, &self.ground) && !self.rewatch;
+        self.rewatch = false;
+        if seen_change || recount || self.ground.moving_bodies {
             self.revision += 1;
         }
         let mut blob_colliders: Vec<ColliderHandle> =

@@ -5,7 +5,9 @@
 //! On error nothing changes.
 
 use super::blob_set::{BlobHandle, BlobSet};
+use super::builder::FluidBlobBuilder;
 use super::fluid_blob::State;
+use crate::blob::Blob;
 use crate::error::{BlobError, ParamError};
 use crate::math::UP;
 use crate::params::FluidParams;
@@ -24,6 +26,16 @@ pub enum SetParamsError {
     Blob(#[from] BlobError),
 }
 
+/// A blob built from `spec` on a plane under its pose: the parameters checked as at a landing,
+/// and the laws and derived values a running blob of this spec has.
+pub(super) fn built_like(spec: &FluidBlobBuilder) -> Result<Blob, BlobError> {
+    let plane = ParrySurface::new(
+        SharedShape::halfspace(UP),
+        Pose::from_translation(spec.core.pose.translation),
+    );
+    spec.core.clone().build(&plane)
+}
+
 impl BlobSet {
     /// Gives a blob new parameters while it runs (flying or sliding). They are validated
     /// first, as at a landing; a sliding blob keeps its model (`model` cannot change once it
@@ -37,12 +49,7 @@ impl BlobSet {
     ) -> Result<(), SetParamsError> {
         let blob = self.get_mut(handle).ok_or(SetParamsError::NoBlob(handle))?;
         let spec = blob.spec.clone().params(params.clone());
-        let pose = spec.core.pose;
-        let plane = ParrySurface::new(
-            SharedShape::halfspace(UP),
-            Pose::from_translation(pose.translation),
-        );
-        let built = spec.core.clone().build(&plane)?;
+        let built = built_like(&spec)?;
         match &mut blob.state {
             State::Flying { collider, .. } => {
                 if let Some(co) = colliders.get_mut(*collider) {

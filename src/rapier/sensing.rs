@@ -14,6 +14,7 @@ use rapier3d::prelude::{ColliderHandle, ColliderSet};
 
 /// A blob's state at the end of a step: asleep, frozen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Seen {
     blob: BlobHandle,
     asleep: bool,
@@ -22,6 +23,7 @@ struct Seen {
 
 /// What the events stage remembers from one step to the next.
 #[derive(Debug, Clone, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Sensing {
     seen: Vec<Seen>,
     /// The watched colliders, sorted by handle.

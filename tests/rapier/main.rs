@@ -13,3 +13,5 @@ mod planar;
 mod props;
 mod queries;
 mod sliding;
+#[cfg(feature = "serde")]
+mod snapshot;

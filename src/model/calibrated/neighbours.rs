@@ -9,6 +9,7 @@ use crate::math::{Real, Vector};
 
 /// Two points closer than the support radius: `d = P_i - P_j`, `r = |d|`, `i != j`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Pair {
     pub i: u32,
     pub j: u32,
@@ -18,6 +19,7 @@ pub(crate) struct Pair {
 
 /// Reusable buffers of the grid.
 #[derive(Debug, Clone, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Grid {
     cells: Vec<(i64, u32)>,
 }

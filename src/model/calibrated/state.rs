@@ -27,6 +27,7 @@ use crate::math::{Real, Vector};
 /// assert!(blob.footprint_radius() > 1.2 && c.max_thickness() < 0.45);
 /// ```
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CalibratedState {
     pub(super) shares: Vec<Real>,
     pub(super) estimate: Estimate,

@@ -71,6 +71,7 @@ pub(crate) fn support_radius(shares: &[Real], thickness: &[Real], scratch: &mut 
 
 /// The kernel estimates at every point, over the pairs closer than `support`.
 #[derive(Debug, Clone, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Estimate {
     /// `h*_i`, m.
     pub raw: Vec<Real>,
