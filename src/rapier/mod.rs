@@ -34,6 +34,7 @@
 mod arrival;
 mod blob_set;
 mod builder;
+mod character;
 mod coupling;
 mod coupling_stage;
 mod events;
@@ -54,6 +55,7 @@ mod spawn;
 
 pub use blob_set::{BlobHandle, BlobSet, LeftWorld, WorldBound};
 pub use builder::FluidBlobBuilder;
+pub use character::{CharacterFluid, YIELD_COEFFICIENT};
 pub use coupling::PropForces;
 pub use events::{
     ContactPhase, FluidChannelCollector, FluidContact, FluidEvent, FluidEventHandler,

@@ -104,3 +104,26 @@ pub fn glue_pool(world: &mut PhysicsWorld, viscosity: f32) -> BlobSet {
     run(&mut fluid, world, &mut blobs, 30);
     blobs
 }
+
+/// A flat pool: a square grid of `n` x `n` vertices, `2 half` m on a side, whose rim is at
+/// y = 0 and whose inside is at `depth` m (a mesa), so every triangle not touching the rim is
+/// flat at the pool's depth.
+pub fn mesa(half: f32, depth: f32, n: usize) -> Arc<RestShape> {
+    let mut pos = Vec::new();
+    for i in 0..n {
+        for k in 0..n {
+            let rim = i == 0 || k == 0 || i == n - 1 || k == n - 1;
+            let s = |c: usize| -half + 2.0 * half * c as f32 / (n - 1) as f32;
+            pos.push(Vector::new(s(i), if rim { 0.0 } else { depth }, s(k)));
+        }
+    }
+    let mut tris = Vec::new();
+    for i in 0..n - 1 {
+        for k in 0..n - 1 {
+            let v = |a: usize, b: usize| (a * n + b) as u32;
+            tris.push([v(i, k), v(i + 1, k), v(i + 1, k + 1)]);
+            tris.push([v(i, k), v(i + 1, k + 1), v(i, k + 1)]);
+        }
+    }
+    Arc::new(RestShape::from_mesh(&pos, &tris, None).unwrap())
+}

@@ -6,6 +6,7 @@
 use crate::common::*;
 use frf::rapier::{BlobHandle, BlobSet, FluidBlobBuilder, FluidPipeline, Phase};
 use frf::{FluidParams, RestShape};
+
 use rapier3d::parry::bounding_volume::Aabb;
 use rapier3d::prelude::*;
 use std::sync::Arc;
@@ -16,26 +17,8 @@ const DEPTH: f32 = 0.4;
 /// Grid vertices per side of the pool's mesh.
 const N: usize = 17;
 
-/// A flat pool: a square grid whose rim is at y = 0 and whose inside is at `DEPTH` (a mesa),
-/// so every triangle not touching the rim is flat at the pool's depth.
 fn pool_shape() -> Arc<RestShape> {
-    let mut pos = Vec::new();
-    for i in 0..N {
-        for k in 0..N {
-            let rim = i == 0 || k == 0 || i == N - 1 || k == N - 1;
-            let s = |c: usize| -HALF + 2.0 * HALF * c as f32 / (N - 1) as f32;
-            pos.push(Vector::new(s(i), if rim { 0.0 } else { DEPTH }, s(k)));
-        }
-    }
-    let mut tris = Vec::new();
-    for i in 0..N - 1 {
-        for k in 0..N - 1 {
-            let v = |a: usize, b: usize| (a * N + b) as u32;
-            tris.push([v(i, k), v(i + 1, k), v(i + 1, k + 1)]);
-            tris.push([v(i, k), v(i + 1, k + 1), v(i, k + 1)]);
-        }
-    }
-    Arc::new(RestShape::from_mesh(&pos, &tris, None).unwrap())
+    mesa(HALF, DEPTH, N)
 }
 
 /// Glue that keeps its shape (no repulsion, very viscous).
