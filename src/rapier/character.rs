@@ -65,7 +65,8 @@ impl CharacterFluid {
     /// `wanted` m/s: `min(wanted, (drive - F_y) / (6 pi mu R))`, relative to the fluid.
     pub fn walking_speed(&self, wanted: Real, drive: Real) -> Real {
         let rate = self.drag_rate();
-        if !(rate > 0.0) {
+        // NaN (no viscosity known) walks freely too.
+        if rate.is_nan() || rate <= 0.0 {
             return wanted;
         }
         ((drive - self.yield_force()).max(0.0) / rate).min(wanted)
@@ -114,7 +115,8 @@ impl BlobSet {
     /// the sliding blobs' fluid now; `None` when it is in none.
     pub fn character_fluid(&self, collider: &Collider) -> Option<CharacterFluid> {
         let aabb = collider.compute_aabb();
-        let (mut volume, mut depth, mut moment) = (0.0, 0.0 as Real, Vector::ZERO);
+        let (mut volume, mut moment) = (0.0, Vector::ZERO);
+        let mut depth: Real = 0.0;
         let (mut density, mut viscosity, mut yield_stress) = (0.0, 0.0, 0.0);
         for (_, b) in self.iter() {
             let Some(s) = b.sliding() else {
