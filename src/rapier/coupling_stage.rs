@@ -5,6 +5,7 @@
 use super::blob_set::BlobSet;
 use super::coupling::{self, PropForces};
 use super::fluid_blob::State;
+use super::fluid_weight::weights_on_bodies;
 use super::pipeline::FluidPipeline;
 use super::prop_forces::{immerse_props, prop_entry, push_props};
 use crate::math::{Real, Vector};
@@ -64,6 +65,15 @@ impl FluidPipeline {
             }
             let soaks = immerse_props(world, blobs, blob_colliders, &mut forces);
             self.apply_soaks(world, soaks, dt);
+        } else {
+            // The fluid standing on moving bodies weighs on them (taken back next step).
+            for (body, f, t) in weights_on_bodies(world, blobs, blob_colliders) {
+                if let Some(rb) = world.bodies.get_mut(body) {
+                    rb.add_force(f, true);
+                    rb.add_torque(t, true);
+                    self.applied.push((body, f, t));
+                }
+            }
         }
         self.prop_forces = forces;
     }

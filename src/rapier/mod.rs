@@ -40,6 +40,7 @@ mod coupling_stage;
 mod events;
 mod fluid_blob;
 mod fluid_index;
+mod fluid_weight;
 mod ground_watch;
 mod pipeline;
 mod prop_forces;

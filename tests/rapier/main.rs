@@ -10,6 +10,7 @@ mod faults;
 mod flight;
 mod focus;
 mod lifecycle;
+mod moving_ground;
 mod planar;
 mod props;
 mod queries;
