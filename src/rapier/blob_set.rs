@@ -7,11 +7,14 @@ use super::spawn::{self, InsertError};
 use crate::math::Real;
 use crate::Vector;
 use rapier3d::data::{Arena, Index};
-use rapier3d::prelude::{ColliderBuilder, ColliderHandle, PhysicsWorld, RigidBodyBuilder};
+use rapier3d::prelude::{
+    ColliderBuilder, ColliderHandle, ColliderSet, PhysicsWorld, RigidBodyBuilder, RigidBodySet,
+};
 
 /// A blob's handle in a [`BlobSet`]: stays valid until the blob is removed, and is never
 /// reused for another blob (rapier's generational [`Index`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BlobHandle(pub(crate) Index);
 
 impl BlobHandle {
@@ -29,6 +32,7 @@ impl BlobHandle {
 /// Below which height a blob has left the world (it ran off the terrain and fell): it is taken
 /// out of the set and reported by [`super::FluidPipeline::left_world`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum WorldBound {
     /// This far below the lowest point of the ground colliders' boxes, m (the default: 50 m).
     /// A scene without ground has no bound.
@@ -72,7 +76,11 @@ pub struct LeftWorld {
 }
 
 /// The blobs of a scene. Iteration is in handle-index order, so stepping is deterministic.
+///
+/// With the `serde` feature it is saved and loaded whole (see `docs/GAME.md`, snapshots).
 #[derive(Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "super::snapshot::BlobSetData"))]
 pub struct BlobSet {
     blobs: Arena<FluidBlob>,
     /// Where blobs leave the world.
@@ -94,6 +102,12 @@ impl BlobSet {
     /// An empty set.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A set of these blobs (a loaded snapshot's).
+    #[cfg(feature = "serde")]
+    pub(crate) fn from_parts(blobs: Arena<FluidBlob>, world_bound: WorldBound) -> Self {
+        Self { blobs, world_bound }
     }
 
     /// How many blobs.
@@ -144,6 +158,43 @@ impl BlobSet {
             handoff: None,
         };
         Ok(BlobHandle(self.blobs.insert(blob)))
+    }
+
+    /// [`BlobSet::insert`] into rapier's separate sets instead of a [`PhysicsWorld`].
+    pub fn insert_with_sets(
+        &mut self,
+        builder: FluidBlobBuilder,
+        bodies: &mut RigidBodySet,
+        colliders: &mut ColliderSet,
+    ) -> Result<BlobHandle, InsertError> {
+        let mut world = PhysicsWorld::default();
+        std::mem::swap(bodies, &mut world.bodies);
+        std::mem::swap(colliders, &mut world.colliders);
+        let inserted = self.insert(builder, &mut world);
+        std::mem::swap(bodies, &mut world.bodies);
+        std::mem::swap(colliders, &mut world.colliders);
+        inserted
+    }
+
+    /// [`BlobSet::remove`] from rapier's separate sets.
+    pub fn remove_with_sets(
+        &mut self,
+        handle: BlobHandle,
+        sets: &mut super::RapierSets<'_>,
+    ) -> Option<FluidBlob> {
+        let blob = self.blobs.remove(handle.0)?;
+        if let State::Flying { body, .. } = blob.state {
+            sets.bodies.remove(
+                body,
+                sets.islands,
+                sets.colliders,
+                sets.impulse_joints,
+                sets.multibody_joints,
+                sets.soft_bodies,
+                true,
+            );
+        }
+        Some(blob)
     }
 
     /// Removes a blob, and its rigid body if it is flying. Its handle is dead afterwards.
