@@ -48,6 +48,7 @@ pub struct ReadmeDoctests;
 
 pub mod blob;
 pub mod error;
+pub mod flow;
 pub mod generate;
 pub mod ground;
 pub mod io;

@@ -6,3 +6,4 @@ pub mod obj;
 pub mod report;
 pub mod scene;
 pub mod text;
+pub(crate) mod vents;

@@ -13,7 +13,12 @@
 //! fluid.adhesion = 0.9       # any fluid parameter, prefixed with `fluid.`
 //! blob.position = 0, 0, 0    # m
 //! duration = 10              # s
+//! vent.rate = 0.5            # a vent: m^3/s (vent.position, vent.schedule, vent.material...)
 //! ```
+//!
+//! Vents (`vent.KEY`, `vent2.KEY` ... for more, in either file: [`crate::params::VENT_SPECS`])
+//! are read into [`Scene::vents`]; a vent's fluid is the scene's with the fluid keys under
+//! its prefix applied (`vent.material = basaltic_lava`).
 //!
 //! A coarser SC can drive a finer SV (the speed knob of [`RestShape::coarse_cap`]): in a scene
 //! file, `cap.control_points` (and optionally `cap.control_rings`, by default the cap's rings
@@ -28,6 +33,7 @@ use crate::io::bounds::{
     MAX_BLOB_POINTS, POSITION_RANGE, REPORT_INTERVAL_RANGE, TERRAIN_SAMPLES_RANGE, VELOCITY_RANGE,
 };
 use crate::io::config::{ConfigFile, ConfigLine};
+use crate::io::vents;
 use crate::math::{Real, Vector};
 use crate::params::FluidParams;
 use crate::rest_shape::RestShape;
@@ -127,6 +133,9 @@ pub struct Scene {
     pub duration: Real,
     /// How often to report, s.
     pub report_interval: Real,
+    /// The vents (`vent.rate`, `vent.position`, ...: [`crate::params::VENT_SPECS`]), in
+    /// number order; empty without vent keys.
+    pub vents: Vec<crate::flow::Vent>,
 }
 
 /// The keys of `Data/config.txt`. The physics reads some; the demo reads the others.
@@ -235,6 +244,7 @@ impl RunSettings {
             dt: self.dt,
             duration: self.duration,
             report_interval: self.report_interval,
+            vents: Vec::new(),
         }
     }
 
@@ -373,7 +383,13 @@ impl Scene {
                     });
                 }
                 k if CONFIG_KEYS.contains(&k) => {}
-                _ => return Err(f.unknown(l, CONFIG_KEYS)),
+                k if vents::vent_key(k).is_some() => {}
+                _ => {
+                    let mut known: Vec<String> = vents::known_keys();
+                    known.extend(CONFIG_KEYS.iter().map(|s| s.to_string()));
+                    let known: Vec<&str> = known.iter().map(String::as_str).collect();
+                    return Err(f.unknown(l, &known));
+                }
             }
         }
         let missing = |key, example| ConfigError::Missing {
@@ -385,7 +401,10 @@ impl Scene {
         let (fluid_mesh, rest, params) = fluid_from_mesh(&f, fluid, control)?;
         let (terrain, line) = terrain.ok_or_else(|| missing("terrain", "terreno.obj"))?;
         let surface = terrain.build().map_err(|m| reference_error(&f, line, m))?;
-        Ok(run.scene(terrain, surface, Some(fluid_mesh), rest, params))
+        let vents = vents::read_vents(&f, &params)?;
+        let mut scene = run.scene(terrain, surface, Some(fluid_mesh), rest, params);
+        scene.vents = vents;
+        Ok(scene)
     }
 
     /// Loads a one-file scene description (see the module docs).
@@ -425,8 +444,10 @@ impl Scene {
                 "cap.control_rings" => control_rings = Some(count_in(&f, l, CAP_RINGS_RANGE)?),
                 "control_mesh" => control = Some(l),
                 k if k.starts_with("fluid.") && FluidParams::is_key(&k[6..]) => {}
+                k if vents::vent_key(k).is_some() => {}
                 _ => {
                     let mut known: Vec<String> = SCENE_KEYS.iter().map(|s| s.to_string()).collect();
+                    known.extend(vents::known_keys());
                     known.extend(
                         crate::params::PARAM_SPECS
                             .iter()
@@ -500,7 +521,10 @@ impl Scene {
             }
         };
         let params = f.fluid_params(&base, "fluid.", false)?;
-        Ok(run.scene(terrain, surface, fluid_mesh, rest, params))
+        let vents = vents::read_vents(&f, &params)?;
+        let mut scene = run.scene(terrain, surface, fluid_mesh, rest, params);
+        scene.vents = vents;
+        Ok(scene)
     }
 
     /// Loads either kind: a `.scene` file, or a `config.txt`.

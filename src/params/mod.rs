@@ -38,10 +38,12 @@
 
 mod table;
 pub(crate) mod value;
+mod vent_table;
 
 pub use table::{FluidParams, ParamSpec, PARAM_SPECS};
 pub(crate) use value::parse_real;
 pub use value::{Choice, ParamValue, Range};
+pub use vent_table::VENT_SPECS;
 
 use crate::error::ParamError;
 use crate::materials::Material;

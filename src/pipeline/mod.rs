@@ -21,6 +21,7 @@ pub use fixed_step::FixedStep;
 pub use guard::LEFT_WORLD_MARGIN;
 
 use crate::blob::{Blob, BlobStatus};
+use crate::flow::Flows;
 use crate::ground::surface::SlidingSurface;
 use crate::math::{is_finite, Real, Vector};
 #[cfg(feature = "parallel")]
@@ -172,6 +173,70 @@ impl FrfPipeline {
         total.total_us = us(wall);
         total.asleep = blobs.iter().all(|b| b.is_asleep());
         total
+    }
+
+    /// Steps a scene's flows ([`crate::flow`]) by `dt` s under `gravity` (m/s^2) on
+    /// `surface`, in named stages: `emit` (every vent gives the fluid of the frame: points
+    /// added at the vent, the volume given exactly), then `advance` (every blob's model, each
+    /// among the others' points as in [`FrfPipeline::step_among`], against their state from
+    /// before any moved), `split` (a blob whose parts no longer touch becomes one blob per
+    /// part, their volumes adding up exactly), then `merge` (blobs of one fluid that touch become one, volume and
+    /// momentum kept exactly: [`crate::flow::MergeReport`]). A `dt` that is not positive and finite, or a non-finite gravity,
+    /// does nothing. Returns the summed statistics (wall times add up).
+    pub fn step_flows(
+        &mut self,
+        flows: &mut Flows,
+        surface: &dyn SlidingSurface,
+        gravity: Vector,
+        dt: Real,
+    ) -> StepStats {
+        let wall = Instant::now();
+        let mut total = StepStats::default();
+        if !(dt > 0.0 && dt.is_finite() && is_finite(gravity)) {
+            return total;
+        }
+        crate::flow::emit(flows, surface, dt as f64);
+        self.advance_flows(flows, surface, gravity, dt, &mut total);
+        crate::flow::split_apart(flows);
+        flows.merges = crate::flow::merge_touching(flows);
+        total.total_us = us(wall);
+        total.asleep = flows.blobs.iter().all(|b| b.is_asleep());
+        total
+    }
+
+    /// The `advance` stage of [`FrfPipeline::step_flows`].
+    fn advance_flows(
+        &mut self,
+        flows: &mut Flows,
+        surface: &dyn SlidingSurface,
+        gravity: Vector,
+        dt: Real,
+        total: &mut StepStats,
+    ) {
+        let blobs = &mut flows.blobs;
+        if blobs.len() == 1 {
+            add_stats(total, self.step(&mut blobs[0], surface, gravity, dt));
+            return;
+        }
+        // The others' points and velocities as they were before any blob moved, so the
+        // order the blobs are stepped in does not matter.
+        let before: Vec<(Vec<Vector>, Vec<Vector>)> = blobs
+            .iter()
+            .map(|b| (b.points.clone(), b.velocities.clone()))
+            .collect();
+        let (mut others, mut others_velocity) = (Vec::new(), Vec::new());
+        for (k, blob) in blobs.iter_mut().enumerate() {
+            others.clear();
+            others_velocity.clear();
+            for (j, (p, v)) in before.iter().enumerate() {
+                if j != k {
+                    others.extend_from_slice(p);
+                    others_velocity.extend_from_slice(v);
+                }
+            }
+            let stats = self.step_among(blob, surface, gravity, dt, &others, &others_velocity);
+            add_stats(total, stats);
+        }
     }
 
     /// The guards around the blob's model over one frame.

@@ -42,6 +42,7 @@ mod neighbours;
 mod state;
 mod thickness;
 
+pub(crate) use neighbours::{Grid, Pair};
 pub(crate) use state::init;
 pub use state::CalibratedState;
 

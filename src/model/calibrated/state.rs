@@ -53,6 +53,11 @@ pub struct CalibratedState {
     pub(super) external: Vec<Vector>,
     pub(super) other_grid: Grid,
     pub(super) other_pairs: Vec<Pair>,
+    /// Fluid given to the blob that rounding the shares to `Real` left out, m^3 (less than
+    /// half a unit in the last place of the shares it was given with): given with the next.
+    pub(super) carry: f64,
+    /// Each point's fluid temperature, K (empty for a blob no vent fed).
+    pub(super) temperatures: Vec<Real>,
 }
 
 impl CalibratedState {
@@ -64,6 +69,18 @@ impl CalibratedState {
     /// The blob's volume, the sum of the shares, m^3 (constant).
     pub fn volume(&self) -> Real {
         self.shares.iter().map(|v| *v as f64).sum::<f64>() as Real
+    }
+
+    /// The fluid's volume in f64, m^3: the shares' sum and what rounding them to `Real` left
+    /// over for the next fluid given (the volume a vent's fluid is held to, to 1e-9).
+    pub fn exact_volume(&self) -> f64 {
+        self.shares.iter().map(|v| *v as f64).sum::<f64>() + self.carry
+    }
+
+    /// Each point's fluid temperature, K, mixed by volume where fluid was added (empty for a
+    /// blob no vent fed). Stored for the heat model: no effect on the flow yet.
+    pub fn temperatures(&self) -> &[Real] {
+        &self.temperatures
     }
 
     /// The thickness at each control point, normal to the ground, m (the kernel estimate of
@@ -106,6 +123,142 @@ impl CalibratedState {
         self.grid.pairs(points, support, &mut self.pairs);
         self.estimate.compute(&self.shares, &self.pairs, support);
         self.fresh = true;
+    }
+}
+
+/// Fluid added to points ([`CalibratedState::give`]): how much each got, m^3.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Given {
+    pub point: usize,
+    pub volume: f64,
+}
+
+impl CalibratedState {
+    /// A new point on the ground (normal `normal`) with no fluid yet: its share is 0 until
+    /// fluid is given to it, its thickness estimate `thickness` m until the next estimate.
+    pub(crate) fn push_point(&mut self, normal: Vector, thickness: Real, temperature: Real) {
+        self.shares.push(0.0);
+        self.normals.push(normal);
+        self.estimate.thickness.push(thickness);
+        self.drive.push(Vector::ZERO);
+        self.g_normal.push(0.0);
+        self.external.push(Vector::ZERO);
+        if self.temperatures.len() + 1 == self.shares.len() {
+            self.temperatures.push(temperature);
+        }
+        self.fresh = false;
+    }
+
+    /// Gives `volume` m^3 (and the carry) to `points` in equal parts, at `temperature` K;
+    /// returns what each got, exactly (the shares' change in f64), for the momentum. The sum
+    /// of the shares and the new carry is the old plus `volume`, to f64 rounding.
+    pub(crate) fn give(&mut self, points: &[usize], volume: f64, temperature: Real) -> Vec<Given> {
+        let total = volume + self.carry;
+        if points.is_empty() {
+            self.carry = total;
+            return Vec::new();
+        }
+        let part = total / points.len() as f64;
+        let mut given = 0.0f64;
+        let mut out = Vec::with_capacity(points.len());
+        for &i in points {
+            let before = self.shares[i] as f64;
+            // Never below zero: a negative carry is taken only from fluid that is there.
+            let after = ((before + part).max(0.0)) as Real;
+            let got = after as f64 - before;
+            self.shares[i] = after;
+            given += got;
+            if let Some(t) = self.temperatures.get_mut(i) {
+                if after > 0.0 {
+                    *t = ((*t as f64 * before + temperature as f64 * got.max(0.0))
+                        / (before + got.max(0.0)).max(f64::MIN_POSITIVE))
+                        as Real;
+                }
+            }
+            out.push(Given {
+                point: i,
+                volume: got,
+            });
+        }
+        self.carry = total - given;
+        self.fresh = false;
+        out
+    }
+
+    /// Takes in another blob's points (appended after this one's, in their order): their
+    /// shares, normals, thicknesses and temperatures as they are, so the volume and the
+    /// momentum of the two are kept exactly. A temperature field known for only one of the
+    /// two is dropped.
+    pub(crate) fn absorb(&mut self, other: &CalibratedState) {
+        let n = self.shares.len();
+        let both = self.temperatures.len() == n && other.temperatures.len() == other.shares.len();
+        self.shares.extend_from_slice(&other.shares);
+        self.normals.extend_from_slice(&other.normals);
+        self.estimate
+            .thickness
+            .extend_from_slice(&other.estimate.thickness);
+        self.drive.extend_from_slice(&other.drive);
+        self.g_normal.extend_from_slice(&other.g_normal);
+        self.external.extend_from_slice(&other.external);
+        if both && !(self.temperatures.is_empty() && other.temperatures.is_empty()) {
+            self.temperatures.extend_from_slice(&other.temperatures);
+        } else {
+            self.temperatures.clear();
+        }
+        self.carry += other.carry;
+        self.warned |= other.warned;
+        self.fresh = false;
+    }
+
+    /// The state of points `idx` of this blob (a part split off), with the carry of rounded
+    /// volume if `carry` (one part takes it, so the parts' volumes add up to this one's).
+    pub(crate) fn select(&self, idx: &[usize], carry: bool) -> CalibratedState {
+        let mut out = self.clone();
+        out.shares = idx.iter().map(|&i| self.shares[i]).collect();
+        out.normals = idx.iter().map(|&i| self.normals[i]).collect();
+        out.estimate.thickness = idx.iter().map(|&i| self.estimate.thickness[i]).collect();
+        out.drive = idx.iter().map(|&i| self.drive[i]).collect();
+        out.g_normal = idx.iter().map(|&i| self.g_normal[i]).collect();
+        out.external = idx.iter().map(|&i| self.external[i]).collect();
+        if self.temperatures.len() == self.shares.len() {
+            out.temperatures = idx.iter().map(|&i| self.temperatures[i]).collect();
+        }
+        out.carry = if carry { self.carry } else { 0.0 };
+        out.fresh = false;
+        out
+    }
+
+    /// Starts the temperature field of a blob a vent built: every point at `kelvin` K.
+    pub(crate) fn set_temperature(&mut self, kelvin: Real) {
+        self.temperatures = vec![kelvin; self.shares.len()];
+    }
+
+    /// Sets every share to 0 (a blob a vent built, before the vent gives it its fluid).
+    pub(crate) fn empty(&mut self) {
+        self.shares.iter_mut().for_each(|v| *v = 0.0);
+        self.carry = 0.0;
+        self.fresh = false;
+    }
+
+    /// The estimates at the points where they are now, and SV over them (after points or
+    /// fluid were added).
+    pub(crate) fn refresh(blob: &mut Blob) {
+        let fallback = fallback_support(blob);
+        let Some(mut boxed) = blob.calibrated.take() else {
+            return;
+        };
+        if let Some(st) = boxed.as_any_mut().downcast_mut::<CalibratedState>() {
+            st.estimate_at(&blob.points, fallback);
+            super::rebuild_surface(blob, st);
+        }
+        blob.calibrated = Some(boxed);
+    }
+}
+
+impl Blob {
+    /// The calibrated state to change (crate-internal: the flow stages).
+    pub(crate) fn calibrated_mut(&mut self) -> Option<&mut CalibratedState> {
+        self.calibrated.as_deref_mut()?.as_any_mut().downcast_mut()
     }
 }
 
@@ -201,6 +354,8 @@ pub(crate) fn init(blob: &mut Blob) {
         external: vec![Vector::ZERO; n],
         other_grid: Grid::default(),
         other_pairs: Vec::new(),
+        carry: 0.0,
+        temperatures: Vec::new(),
     };
     state.estimate_at(&blob.points, fallback_support(blob));
     // The builder's velocities (along the ground) are kept: the layer's momentum, which the

@@ -1,0 +1,202 @@
+//! A blob's surface mesh rebuilt over its control points, when points are added: a Delaunay
+//! triangulation of the points seen from the ground's up direction (spade), trimmed where
+//! the outline is concave (triangles across a gap, whose longest edge is many spacings), and
+//! turned into the blob's rest shape (its triangles, rim and spacing).
+
+use crate::blob::rest_shape::RestShape;
+use crate::error::SetupError;
+use crate::math::{Real, Vector};
+use spade::{DelaunayTriangulation, Point2, Triangulation};
+
+/// A rim triangle whose longest edge is over this many mean spacings spans a gap in the
+/// outline (a concave footprint), not fluid: it is trimmed.
+pub(crate) const TRIM_OVER_SPACING: f64 = 3.0;
+
+/// Why the points could not be triangulated.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum MeshError {
+    /// Two points seen from above at the same place (spade merged them), or a non-finite one.
+    Coincident,
+    /// Fewer than three points, or all on a line.
+    Degenerate,
+    /// The rest shape refused the mesh.
+    Setup(SetupError),
+}
+
+/// The triangles (counter-clockwise seen from above, as indices into `points`) of the
+/// Delaunay triangulation of `points` seen from above, trimmed at a concave outline.
+pub(crate) fn triangulate(points: &[Vector]) -> Result<Vec<[u32; 3]>, MeshError> {
+    if points.len() < 3 {
+        return Err(MeshError::Degenerate);
+    }
+    if points.iter().any(|p| !crate::math::is_finite(*p)) {
+        return Err(MeshError::Coincident);
+    }
+    let plane: Vec<Point2<f64>> = points
+        .iter()
+        .map(|p| Point2::new(p.x as f64, p.z as f64))
+        .collect();
+    // The stable bulk load keeps the points' order, so vertex k is point k.
+    let dt = DelaunayTriangulation::<Point2<f64>>::bulk_load_stable(plane)
+        .map_err(|_| MeshError::Coincident)?;
+    if dt.num_vertices() < points.len() {
+        return Err(MeshError::Coincident);
+    }
+    let mut tris: Vec<[u32; 3]> = dt
+        .inner_faces()
+        .map(|f| {
+            let [a, b, c] = f.vertices().map(|v| v.fix().index() as u32);
+            // spade's (x, y) is the ground's (x, z): counter-clockwise there is clockwise
+            // seen from above (+y): swap two.
+            [a, c, b]
+        })
+        .collect();
+    if tris.is_empty() {
+        return Err(MeshError::Degenerate);
+    }
+    trim(points, &mut tris);
+    if tris.is_empty() {
+        return Err(MeshError::Degenerate);
+    }
+    Ok(tris)
+}
+
+/// The mean over the points of the shortest edge at each, m (the points' spacing).
+pub(crate) fn mean_spacing(points: &[Vector], tris: &[[u32; 3]]) -> f64 {
+    let mut shortest = vec![f64::INFINITY; points.len()];
+    for t in tris {
+        for k in 0..3 {
+            let (a, b) = (t[k] as usize, t[(k + 1) % 3] as usize);
+            let d = plane_distance(points[a], points[b]);
+            shortest[a] = shortest[a].min(d);
+            shortest[b] = shortest[b].min(d);
+        }
+    }
+    let (sum, n) = shortest
+        .iter()
+        .filter(|d| d.is_finite())
+        .fold((0.0, 0usize), |(s, n), d| (s + d, n + 1));
+    if n == 0 {
+        0.0
+    } else {
+        sum / n as f64
+    }
+}
+
+/// The distance of two points seen from above, m (in f64).
+pub(crate) fn plane_distance(a: Vector, b: Vector) -> f64 {
+    let (dx, dz) = ((a.x - b.x) as f64, (a.z - b.z) as f64);
+    (dx * dx + dz * dz).sqrt()
+}
+
+fn longest_edge(points: &[Vector], t: &[u32; 3]) -> f64 {
+    (0..3)
+        .map(|k| plane_distance(points[t[k] as usize], points[t[(k + 1) % 3] as usize]))
+        .fold(0.0, f64::max)
+}
+
+/// Trims rim triangles across gaps, from the outline in, until every rim triangle's longest
+/// edge is within [`TRIM_OVER_SPACING`] mean spacings. Interior triangles are kept however
+/// long (they hold fluid in on every side).
+fn trim(points: &[Vector], tris: &mut Vec<[u32; 3]>) {
+    let limit = TRIM_OVER_SPACING * mean_spacing(points, tris);
+    if limit.is_nan() || limit <= 0.0 {
+        return;
+    }
+    // Each pass removes the rim triangles that are too long; a removal exposes the ones
+    // behind it to the next pass. A deep bay takes a pass per row of triangles.
+    for _ in 0..256 {
+        let rim = rim_edges(tris);
+        let before = tris.len();
+        tris.retain(|t| {
+            let on_rim = (0..3).any(|k| rim.binary_search(&[t[k], t[(k + 1) % 3]]).is_ok());
+            !(on_rim && longest_edge(points, t) > limit)
+        });
+        if tris.len() == before {
+            break;
+        }
+    }
+}
+
+/// The directed edges of `tris` whose reverse is in no triangle, sorted.
+pub(crate) fn rim_edges(tris: &[[u32; 3]]) -> Vec<[u32; 2]> {
+    let mut edges: Vec<[u32; 2]> = tris
+        .iter()
+        .flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]])
+        .collect();
+    edges.sort_unstable();
+    edges
+        .iter()
+        .filter(|e| edges.binary_search(&[e[1], e[0]]).is_err())
+        .copied()
+        .collect()
+}
+
+/// The rest shape over `points` with thicknesses `thickness` (m, one per point): the
+/// triangulation above, its rim, and the points' spacing. What the calibrated model reads of
+/// a rest shape after it is built: the triangles, the rim, the spacing, and the thicknesses
+/// SV blends from over its first quarter-second.
+pub(crate) fn rest_over(points: &[Vector], thickness: &[Real]) -> Result<RestShape, MeshError> {
+    let tris = triangulate(points)?;
+    let positions: Vec<Vector> = points
+        .iter()
+        .zip(thickness)
+        .map(|(p, h)| Vector::new(p.x, h.max(0.0), p.z))
+        .collect();
+    RestShape::from_mesh(&positions, &tris, None).map_err(MeshError::Setup)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lattice(n: i32, s: Real) -> Vec<Vector> {
+        let mut p = Vec::new();
+        for a in 0..n {
+            for b in 0..n {
+                // A little jitter, fixed, so no four points are cocircular.
+                let j = ((a * 7 + b * 13) % 11) as Real * 1e-3 * s;
+                p.push(Vector::new(a as Real * s + j, 0.0, b as Real * s - j));
+            }
+        }
+        p
+    }
+
+    #[test]
+    fn a_lattice_is_triangulated_whole_and_counter_clockwise() {
+        let pts = lattice(8, 0.1);
+        let tris = triangulate(&pts).unwrap();
+        // A convex n x n lattice: 2 (n-1)^2 triangles.
+        assert_eq!(tris.len(), 2 * 7 * 7);
+        for t in &tris {
+            let [a, b, c] = t.map(|i| pts[i as usize]);
+            assert!((b - a).cross(c - a).y > 0.0, "{t:?}");
+        }
+        assert!((mean_spacing(&pts, &tris) - 0.1).abs() < 0.01);
+    }
+
+    #[test]
+    fn a_gap_between_two_patches_is_not_bridged() {
+        let mut pts = lattice(6, 0.1);
+        let far: Vec<Vector> = lattice(6, 0.1)
+            .iter()
+            .map(|p| *p + Vector::new(2.0, 0.0, 0.0))
+            .collect();
+        pts.extend(far);
+        let tris = triangulate(&pts).unwrap();
+        assert_eq!(tris.len(), 2 * 2 * 5 * 5);
+        let longest = tris
+            .iter()
+            .map(|t| longest_edge(&pts, t))
+            .fold(0.0, f64::max);
+        assert!(longest < 0.2, "{longest}");
+    }
+
+    #[test]
+    fn coincident_points_are_refused() {
+        let mut pts = lattice(4, 0.1);
+        pts.push(pts[5]);
+        assert_eq!(triangulate(&pts), Err(MeshError::Coincident));
+        assert_eq!(triangulate(&pts[..2]), Err(MeshError::Degenerate));
+    }
+}

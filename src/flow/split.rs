@@ -1,0 +1,137 @@
+//! The split stage: a calibrated blob whose parts no longer touch becomes one blob per part.
+//!
+//! Two points touch when they are closer than [`TOUCH_OVER_SUPPORT`] of the support radius
+//! (the merge stage's reach, so parts that split do not merge again at once); the parts are
+//! the connected sets of that relation. A part of fewer than [`MIN_PART_POINTS`] points stays
+//! with the largest part (a blob needs a mesh). Each part keeps its points with their shares
+//! and velocities as they were, so the parts' volumes add up to the blob's exactly.
+
+use super::flows::Flows;
+use super::merge::TOUCH_OVER_SUPPORT;
+use super::mesh;
+use crate::blob::{Blob, BlobStatus};
+use crate::math::Real;
+use crate::model::calibrated::{CalibratedState, Grid, Pair};
+use std::sync::Arc;
+
+/// The fewest points a part that splits off has.
+pub(crate) const MIN_PART_POINTS: usize = 7;
+
+/// The parts of a blob: for each point the index of its part, parts numbered by their first
+/// point; and the part count.
+fn parts(blob: &Blob, reach: Real) -> (Vec<usize>, usize) {
+    let n = blob.len();
+    let mut pairs: Vec<Pair> = Vec::new();
+    Grid::default().pairs(&blob.points, reach, &mut pairs);
+    // Union-find, the smaller root kept, so the numbering is a pure function of the pairs.
+    let mut root: Vec<usize> = (0..n).collect();
+    fn find(root: &mut [usize], mut i: usize) -> usize {
+        while root[i] != i {
+            root[i] = root[root[i]];
+            i = root[i];
+        }
+        i
+    }
+    for p in &pairs {
+        let (a, b) = (find(&mut root, p.i as usize), find(&mut root, p.j as usize));
+        if a != b {
+            root[a.max(b)] = a.min(b);
+        }
+    }
+    let mut label = vec![usize::MAX; n];
+    let mut count = 0;
+    let mut part = vec![0; n];
+    for (i, p) in part.iter_mut().enumerate() {
+        let r = find(&mut root, i);
+        if label[r] == usize::MAX {
+            label[r] = count;
+            count += 1;
+        }
+        *p = label[r];
+    }
+    (part, count)
+}
+
+/// The split stage: splits every blob whose parts no longer touch. Returns how many blobs
+/// were added.
+pub(crate) fn split_apart(flows: &mut Flows) -> usize {
+    let mut added = 0;
+    let mut k = 0;
+    while k < flows.blobs.len() {
+        if let Some(pieces) = split_blob(&flows.blobs[k]) {
+            let mut pieces = pieces.into_iter();
+            let first = pieces.next().expect("two parts or more");
+            flows.blobs[k] = first;
+            let start = flows.blobs.len();
+            flows.blobs.extend(pieces);
+            added += flows.blobs.len() - start;
+            flows.renumber_after_split(k, start);
+        }
+        k += 1;
+    }
+    added
+}
+
+/// The parts of `blob` as blobs (the largest first), if it has two or more of
+/// [`MIN_PART_POINTS`] points or more and each can have a mesh.
+pub(crate) fn split_blob(blob: &Blob) -> Option<Vec<Blob>> {
+    if blob.status != BlobStatus::Active || blob.asleep || blob.len() < 2 * MIN_PART_POINTS {
+        return None;
+    }
+    let reach = TOUCH_OVER_SUPPORT * blob.zero_repulsion_distance();
+    let (part, count) = parts(blob, reach);
+    if count < 2 {
+        return None;
+    }
+    let mut sizes = vec![0usize; count];
+    for p in &part {
+        sizes[*p] += 1;
+    }
+    // The largest part (the first of equals) takes the small ones.
+    let largest = (0..count).max_by_key(|&c| (sizes[c], std::cmp::Reverse(c)))?;
+    let keep: Vec<usize> = (0..count)
+        .filter(|&c| c == largest || sizes[c] >= MIN_PART_POINTS)
+        .collect();
+    if keep.len() < 2 {
+        return None;
+    }
+    let owner = |c: usize| {
+        if sizes[c] >= MIN_PART_POINTS {
+            c
+        } else {
+            largest
+        }
+    };
+    let mut order = keep.clone();
+    order.sort_by_key(|&c| (std::cmp::Reverse(sizes[c]), c));
+    let mut out = Vec::with_capacity(order.len());
+    for (n, &c) in order.iter().enumerate() {
+        let idx: Vec<usize> = (0..blob.len()).filter(|&i| owner(part[i]) == c).collect();
+        out.push(subset(blob, &idx, n == 0)?);
+    }
+    Some(out)
+}
+
+/// The blob of points `idx` of `blob` (with the carry of rounded volume if `carry`).
+fn subset(blob: &Blob, idx: &[usize], carry: bool) -> Option<Blob> {
+    let st = blob.calibrated()?;
+    let points: Vec<_> = idx.iter().map(|&i| blob.points[i]).collect();
+    let heights: Vec<Real> = idx.iter().map(|&i| st.thicknesses()[i]).collect();
+    let rest = mesh::rest_over(&points, &heights).ok()?;
+    let mut part = blob.clone();
+    let pick = |v: &Vec<_>| -> Vec<_> { idx.iter().map(|&i| v[i]).collect() };
+    part.points = points;
+    part.velocities = pick(&blob.velocities);
+    part.supported = idx.iter().map(|&i| blob.supported[i]).collect();
+    part.normals = pick(&blob.normals);
+    part.lambda = idx.iter().map(|&i| blob.lambda[i]).collect();
+    part.ground = idx.iter().map(|&i| blob.ground[i]).collect();
+    part.surface_vertices = pick(&blob.surface_vertices);
+    part.rest = Arc::new(rest);
+    let state = st.select(idx, carry);
+    if let Some(s) = part.calibrated_mut() {
+        *s = state;
+    }
+    CalibratedState::refresh(&mut part);
+    Some(part)
+}
