@@ -10,8 +10,9 @@
 //! moment ratio (computed there too, 0.404 for this profile against 3/7 for a fixed volume).
 //!
 //! The vent: 0.01 m^3/s of basaltic lava without yield stress (nu = 0.385 m^2/s) over a disc
-//! of 0.1 m radius; the run lasts 60 s, to r_N = 1.3 m, and the fit is over 15-60 s, once the
-//! front is ten vent radii out (the disc is not a point).
+//! of 0.1 m radius, frames of 1/20 s; the run lasts 80 s, to r_N = 1.5 m, and the fit is over
+//! 20-80 s, once the front is ten vent radii out (the disc is not a point: over 15-60 s the
+//! exponent was 0.4907, the disc's size still showing).
 
 use crate::similarity::similarity;
 use crate::*;
@@ -44,7 +45,7 @@ pub fn fit_line(points: &[(f64, f64)]) -> (f64, f64) {
 
 #[test]
 fn a_fed_current_spreads_as_huppert_says() {
-    let (q, t_end, t_fit) = (0.01f64, 60.0f64, 15.0f64);
+    let (q, t_end, t_fit) = (0.01f64, 80.0f64, 20.0f64);
     let ground = ParrySurface::heightfield(frf::terrain::flat(40.0, 40.0, 0.0).unwrap());
     let mut p = FluidParams::preset(Material::BasalticLava);
     p.yield_stress = 0.0;
@@ -59,7 +60,7 @@ fn a_fed_current_spreads_as_huppert_says() {
     let scale = (G as f64 * q.powi(3) / (3.0 * nu)).powf(0.125);
     let mut pipeline = FrfPipeline::new();
     let mut samples = Vec::new();
-    let dt = 1.0 / 30.0;
+    let dt = 1.0 / 20.0;
     while flows.time() < t_end {
         let s = pipeline.step_flows(&mut flows, &ground, gravity(), dt);
         assert_eq!(s.dropped_time, 0.0);

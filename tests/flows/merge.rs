@@ -5,7 +5,8 @@
 //! as one blob of twice the volume: Huppert's fixed-volume current, `r_N^8 = k^8 g (2V)^3 (t -
 //! t0) / (3 nu)` with `k` the similarity constant (`similarity.rs`, alpha = 0: 0.894) and
 //! `t0` a virtual origin for the two-lobed start, so the slope of `r_N^8` against t over
-//! 40-200 s gives `k` (within 3 %). `r_N` is from the second moment of the shares about their
+//! 200-1000 s gives `k` (within 3 %; the direct ratio of `r_N` to the law is still 1.023 at
+//! 1000 s, falling as the two-lobed start is forgotten). `r_N` is from the second moment of the shares about their
 //! centre (`3/7 r_N^2` for Huppert's profile, computed there too).
 
 use crate::fed::{fit_line, front_radius};
@@ -37,6 +38,9 @@ fn momentum(flows: &Flows) -> (f64, f64, f64) {
     m
 }
 
+/// The fit starts here, s.
+const T_FIT: f64 = 200.0;
+
 #[test]
 fn two_blobs_that_touch_merge_and_spread_as_one_of_twice_the_volume() {
     let ground = ParrySurface::heightfield(frf::terrain::flat(40.0, 40.0, 0.0).unwrap());
@@ -54,11 +58,11 @@ fn two_blobs_that_touch_merge_and_spread_as_one_of_twice_the_volume() {
     let mut pipeline = FrfPipeline::new();
     let mut merged_at = None;
     let mut samples = Vec::new();
-    let t_end = 200.0;
+    let t_end = 1000.0;
     while flows.time() < t_end {
         let count = flows.blobs().len();
         let t = flows.time();
-        let frame = (0.05 * t).clamp(1.0 / 60.0, 2.0) as f32;
+        let frame = (0.05 * t).clamp(1.0 / 60.0, 20.0) as f32;
         let s = pipeline.step_flows(&mut flows, &ground, gravity(), frame);
         assert_eq!(s.dropped_time, 0.0);
         if let Some(m) = flows.merges().first() {
@@ -76,7 +80,7 @@ fn two_blobs_that_touch_merge_and_spread_as_one_of_twice_the_volume() {
             assert_eq!(count, 2);
         }
         assert_eq!(flows.fluid_volume(), volume, "the volume is kept exactly");
-        if flows.blobs().len() == 1 && t >= 40.0 {
+        if flows.blobs().len() == 1 && t >= T_FIT {
             let b = &flows.blobs()[0];
             let shares = b.calibrated().unwrap().shares();
             let (mut cx, mut cz, mut v) = (0.0, 0.0, 0.0);
@@ -96,8 +100,17 @@ fn two_blobs_that_touch_merge_and_spread_as_one_of_twice_the_volume() {
     let nu = (lava().viscosity / lava().density) as f64;
     let eighth: Vec<(f64, f64)> = samples.iter().map(|s| (s.0, s.1.powi(8))).collect();
     let (slope, _) = fit_line(&eighth);
-    let k = (slope * 3.0 * nu / (G as f64 * (2.0 * volume).powi(3))).powf(0.125);
+    let k = (slope * 3.0 * nu / (G as f64 * volume.powi(3))).powf(0.125);
     let want = similarity(0.0).front;
+    let scale = |t: f64| (G as f64 * volume.powi(3) * t / (3.0 * nu)).powf(0.125);
+    for s in samples.iter().step_by(samples.len() / 8 + 1) {
+        eprintln!(
+            "t {:.1} s: r_N {:.4} m, ratio {:.4}",
+            s.0,
+            s.1,
+            s.1 / scale(s.0) / want
+        );
+    }
     eprintln!("merged blob: k {k:.4} against {want:.4} ({:.4})", k / want);
     assert!((k / want - 1.0).abs() < 0.03, "k {k}");
 }
