@@ -44,8 +44,13 @@ fn mergeable(b: &Blob) -> bool {
     b.status == BlobStatus::Active && b.calibrated().is_some() && b.len() >= 3
 }
 
+/// How near two blobs' points must come for their fluids to touch, m.
+pub(crate) fn touch_reach(a: &Blob, b: &Blob) -> Real {
+    TOUCH_OVER_SUPPORT * a.zero_repulsion_distance().max(b.zero_repulsion_distance())
+}
+
 /// Whether a point of `a` is within `reach` m of a point of `b` (boxes first).
-fn touch(a: &Blob, b: &Blob, reach: Real) -> bool {
+pub(crate) fn touch(a: &Blob, b: &Blob, reach: Real) -> bool {
     let grow = Vector::splat(reach);
     let (alo, ahi) = a.bounds();
     let (blo, bhi) = b.bounds();
@@ -80,9 +85,7 @@ pub(crate) fn merge_touching(flows: &mut Flows) -> Vec<MergeReport> {
                 if !(mergeable(a) && mergeable(b) && same_fluid(&a.params, &b.params)) {
                     continue;
                 }
-                let reach = TOUCH_OVER_SUPPORT
-                    * a.zero_repulsion_distance().max(b.zero_repulsion_distance());
-                if !touch(a, b, reach) {
+                if !touch(a, b, touch_reach(a, b)) {
                     continue;
                 }
                 let other = flows.blobs.remove(j);

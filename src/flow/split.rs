@@ -7,7 +7,7 @@
 //! and velocities as they were, so the parts' volumes add up to the blob's exactly.
 
 use super::flows::Flows;
-use super::merge::TOUCH_OVER_SUPPORT;
+use super::merge::{touch, touch_reach, TOUCH_OVER_SUPPORT};
 use super::mesh;
 use crate::blob::{Blob, BlobStatus};
 use crate::math::Real;
@@ -108,6 +108,13 @@ pub(crate) fn split_blob(blob: &Blob) -> Option<Vec<Blob>> {
     for (n, &c) in order.iter().enumerate() {
         let idx: Vec<usize> = (0..blob.len()).filter(|&i| owner(part[i]) == c).collect();
         out.push(subset(blob, &idx, n == 0)?);
+    }
+    // Each part's support radius is its own now: parts the merge stage would join again
+    // (a thin part's radius is larger) stay one, so a blob never splits and merges by turns.
+    for (i, a) in out.iter().enumerate() {
+        if out[i + 1..].iter().any(|b| touch(a, b, touch_reach(a, b))) {
+            return None;
+        }
     }
     Some(out)
 }
