@@ -1,6 +1,7 @@
 //! [`Flows`]: the vents of a scene and the blobs they feed (data; the stages are in
 //! `emit.rs` and [`crate::FrfPipeline::step_flows`]).
 
+use super::coarsen::Coarsening;
 use super::merge::MergeReport;
 use super::vent::Vent;
 use crate::blob::Blob;
@@ -32,6 +33,8 @@ pub struct Flows {
     pub(crate) time: f64,
     /// The merges of the last step.
     pub(crate) merges: Vec<MergeReport>,
+    /// When the coarsen stage merges points.
+    pub(crate) coarsening: Coarsening,
 }
 
 impl Flows {
@@ -99,6 +102,13 @@ impl Flows {
             let parts = std::iter::once(k).chain(start..blobs.len());
             s.blob = parts.min_by(|a, b| nearest(*a).total_cmp(&nearest(*b)));
         }
+    }
+
+    /// Sets when and how far thick, slow fluid is coarsened ([`Coarsening`]).
+    #[must_use]
+    pub fn coarsening(mut self, coarsening: Coarsening) -> Self {
+        self.coarsening = coarsening;
+        self
     }
 
     /// What the merges of the last step did.

@@ -14,13 +14,17 @@
 //! `docs/MODEL.md`). The fluid's volume is the vents' given volume to f64 rounding, every
 //! frame ([`Flows::fluid_volume`], [`Flows::given_volume`]).
 
+mod coarsen;
 mod emit;
 mod flows;
 mod merge;
 pub(crate) mod mesh;
+mod points;
 mod split;
 mod vent;
 
+pub(crate) use coarsen::coarsen;
+pub use coarsen::Coarsening;
 pub(crate) use emit::emit;
 pub use flows::{Flows, VentId};
 pub(crate) use merge::merge_touching;

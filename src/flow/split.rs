@@ -8,11 +8,10 @@
 
 use super::flows::Flows;
 use super::merge::{touch, touch_reach, TOUCH_OVER_SUPPORT};
-use super::mesh;
+use super::points::pick;
 use crate::blob::{Blob, BlobStatus};
 use crate::math::Real;
-use crate::model::calibrated::{CalibratedState, Grid, Pair};
-use std::sync::Arc;
+use crate::model::calibrated::{Grid, Pair};
 
 /// The fewest points a part that splits off has.
 pub(crate) const MIN_PART_POINTS: usize = 7;
@@ -107,7 +106,7 @@ pub(crate) fn split_blob(blob: &Blob) -> Option<Vec<Blob>> {
     let mut out = Vec::with_capacity(order.len());
     for (n, &c) in order.iter().enumerate() {
         let idx: Vec<usize> = (0..blob.len()).filter(|&i| owner(part[i]) == c).collect();
-        out.push(subset(blob, &idx, n == 0)?);
+        out.push(pick(blob, &idx, n == 0)?);
     }
     // Each part's support radius is its own now: parts the merge stage would join again
     // (a thin part's radius is larger) stay one, so a blob never splits and merges by turns.
@@ -117,28 +116,4 @@ pub(crate) fn split_blob(blob: &Blob) -> Option<Vec<Blob>> {
         }
     }
     Some(out)
-}
-
-/// The blob of points `idx` of `blob` (with the carry of rounded volume if `carry`).
-fn subset(blob: &Blob, idx: &[usize], carry: bool) -> Option<Blob> {
-    let st = blob.calibrated()?;
-    let points: Vec<_> = idx.iter().map(|&i| blob.points[i]).collect();
-    let heights: Vec<Real> = idx.iter().map(|&i| st.thicknesses()[i]).collect();
-    let rest = mesh::rest_over(&points, &heights).ok()?;
-    let mut part = blob.clone();
-    let pick = |v: &Vec<_>| -> Vec<_> { idx.iter().map(|&i| v[i]).collect() };
-    part.points = points;
-    part.velocities = pick(&blob.velocities);
-    part.supported = idx.iter().map(|&i| blob.supported[i]).collect();
-    part.normals = pick(&blob.normals);
-    part.lambda = idx.iter().map(|&i| blob.lambda[i]).collect();
-    part.ground = idx.iter().map(|&i| blob.ground[i]).collect();
-    part.surface_vertices = pick(&blob.surface_vertices);
-    part.rest = Arc::new(rest);
-    let state = st.select(idx, carry);
-    if let Some(s) = part.calibrated_mut() {
-        *s = state;
-    }
-    CalibratedState::refresh(&mut part);
-    Some(part)
 }

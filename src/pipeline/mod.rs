@@ -179,7 +179,8 @@ impl FrfPipeline {
     /// `surface`, in named stages: `emit` (every vent gives the fluid of the frame: points
     /// added at the vent, the volume given exactly), then `advance` (every blob's model, each
     /// among the others' points as in [`FrfPipeline::step_among`], against their state from
-    /// before any moved), `split` (a blob whose parts no longer touch becomes one blob per
+    /// before any moved), `coarsen` (close points of thick, slow fluid become one, volume
+    /// exact: [`crate::flow::Coarsening`]), `split` (a blob whose parts no longer touch becomes one blob per
     /// part, their volumes adding up exactly), then `merge` (blobs of one fluid that touch become one, volume and
     /// momentum kept exactly: [`crate::flow::MergeReport`]). A `dt` that is not positive and finite, or a non-finite gravity,
     /// does nothing. Returns the summed statistics (wall times add up).
@@ -197,6 +198,7 @@ impl FrfPipeline {
         }
         crate::flow::emit(flows, surface, dt as f64);
         self.advance_flows(flows, surface, gravity, dt, &mut total);
+        crate::flow::coarsen(flows, surface);
         crate::flow::split_apart(flows);
         flows.merges = crate::flow::merge_touching(flows);
         total.total_us = us(wall);

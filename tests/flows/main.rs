@@ -1,6 +1,7 @@
 //! Flows (issue 14): vents that give fluid over time, validated with numbers. One module per
 //! result; `docs/CALIBRATED.md` ("Flows") records what was measured.
 
+mod coarsen;
 mod fed;
 mod files;
 mod merge;

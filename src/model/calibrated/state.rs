@@ -228,6 +228,24 @@ impl CalibratedState {
         out
     }
 
+    /// Point `j`'s fluid joins point `i`'s (coarsening): `i` takes both shares (what rounding
+    /// the sum to `Real` leaves is carried) and the volume-weighted temperature, and the
+    /// normal `normal`; `j` is left with none, to be removed.
+    pub(crate) fn combine(&mut self, i: usize, j: usize, normal: Vector) {
+        let (vi, vj) = (self.shares[i] as f64, self.shares[j] as f64);
+        let sum = vi + vj;
+        let rounded = sum as Real;
+        self.carry += sum - rounded as f64;
+        if self.temperatures.len() == self.shares.len() && sum > 0.0 {
+            let (ti, tj) = (self.temperatures[i] as f64, self.temperatures[j] as f64);
+            self.temperatures[i] = ((ti * vi + tj * vj) / sum) as Real;
+        }
+        self.shares[i] = rounded;
+        self.shares[j] = 0.0;
+        self.normals[i] = normal;
+        self.fresh = false;
+    }
+
     /// Starts the temperature field of a blob a vent built: every point at `kelvin` K.
     pub(crate) fn set_temperature(&mut self, kelvin: Real) {
         self.temperatures = vec![kelvin; self.shares.len()];
