@@ -8,9 +8,9 @@ use crate::error::SetupError;
 use crate::math::{Real, Vector};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
-/// A rim triangle whose longest edge is over this many mean spacings spans a gap in the
+/// A rim triangle whose longest edge is over this many mean spacings spans a gap (under the remesh stage's 3, so a trimmed mesh is not rebuilt at once) in the
 /// outline (a concave footprint), not fluid: it is trimmed.
-pub(crate) const TRIM_OVER_SPACING: f64 = 3.0;
+pub(crate) const TRIM_OVER_SPACING: f64 = 2.5;
 
 /// Why the points could not be triangulated.
 #[derive(Debug, Clone, PartialEq)]
@@ -130,6 +130,54 @@ pub(crate) fn rim_edges(tris: &[[u32; 3]]) -> Vec<[u32; 2]> {
         .filter(|e| edges.binary_search(&[e[1], e[0]]).is_err())
         .copied()
         .collect()
+}
+
+/// How whole a drawn surface is: its longest edge against the points' mean spacing, and its
+/// smallest angle away from the outline (in triangles with no vertex on the rim).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceQuality {
+    /// The longest edge of a drawn triangle (seen from above) over the mean point spacing.
+    pub longest_edge_over_spacing: f64,
+    /// The smallest angle of a triangle none of whose vertices is on the outline, degrees.
+    pub smallest_inner_angle: f64,
+}
+
+/// The [`SurfaceQuality`] of a blob's drawn surface (its triangles over its control points),
+/// with the spacing measured over those triangles now.
+pub fn surface_quality(blob: &crate::Blob) -> SurfaceQuality {
+    let (points, tris) = (blob.surface_base(), blob.triangles());
+    let spacing = mean_spacing(points, tris);
+    let rim: Vec<u32> = {
+        let mut r: Vec<u32> = rim_edges(tris).iter().flatten().copied().collect();
+        r.sort_unstable();
+        r.dedup();
+        r
+    };
+    let mut longest: f64 = 0.0;
+    let mut smallest: f64 = 180.0;
+    for t in tris {
+        longest = longest.max(longest_edge(points, t));
+        if t.iter().any(|v| rim.binary_search(v).is_ok()) {
+            continue;
+        }
+        for k in 0..3 {
+            let [a, b, c] = [t[k], t[(k + 1) % 3], t[(k + 2) % 3]].map(|i| points[i as usize]);
+            let (u, w) = (
+                (b - a) * Vector::new(1.0, 0.0, 1.0),
+                (c - a) * Vector::new(1.0, 0.0, 1.0),
+            );
+            let cos = (u.dot(w) as f64) / ((u.length() * w.length()) as f64).max(1e-30);
+            smallest = smallest.min(cos.clamp(-1.0, 1.0).acos().to_degrees());
+        }
+    }
+    SurfaceQuality {
+        longest_edge_over_spacing: if spacing > 0.0 {
+            longest / spacing
+        } else {
+            0.0
+        },
+        smallest_inner_angle: smallest,
+    }
 }
 
 /// The rest shape over `points` with thicknesses `thickness` (m, one per point): the

@@ -20,6 +20,7 @@ mod flows;
 mod merge;
 pub(crate) mod mesh;
 mod points;
+mod remesh;
 mod split;
 mod vent;
 
@@ -29,6 +30,9 @@ pub(crate) use emit::emit;
 pub use flows::{Flows, VentId};
 pub(crate) use merge::merge_touching;
 pub use merge::{merge_blobs, MergeReport};
+pub use mesh::{surface_quality, SurfaceQuality};
+pub(crate) use remesh::remesh;
+pub use remesh::{REMESH_ANGLE, REMESH_EDGE_OVER_SPACING};
 pub(crate) use split::split_apart;
 pub use vent::{
     Vent, VentRate, MAX_EXIT_SPEED, MAX_SITES_ACROSS, MAX_VENT_RATE, VENT_RADIUS_RANGE,

@@ -182,7 +182,9 @@ impl FrfPipeline {
     /// before any moved), `coarsen` (close points of thick, slow fluid become one, volume
     /// exact: [`crate::flow::Coarsening`]), `split` (a blob whose parts no longer touch becomes one blob per
     /// part, their volumes adding up exactly), then `merge` (blobs of one fluid that touch become one, volume and
-    /// momentum kept exactly: [`crate::flow::MergeReport`]). A `dt` that is not positive and finite, or a non-finite gravity,
+    /// momentum kept exactly: [`crate::flow::MergeReport`]), then `remesh` (a surface that
+    /// stretched into needles or slivers is rebuilt over its points:
+    /// [`crate::flow::surface_quality`]). A `dt` that is not positive and finite, or a non-finite gravity,
     /// does nothing. Returns the summed statistics (wall times add up).
     pub fn step_flows(
         &mut self,
@@ -201,6 +203,7 @@ impl FrfPipeline {
         crate::flow::coarsen(flows, surface);
         crate::flow::split_apart(flows);
         flows.merges = crate::flow::merge_touching(flows);
+        crate::flow::remesh(flows);
         total.total_us = us(wall);
         total.asleep = flows.blobs.iter().all(|b| b.is_asleep());
         total

@@ -7,6 +7,7 @@ mod files;
 mod merge;
 mod similarity;
 mod split;
+mod surface;
 mod vents;
 
 use frf::flow::Flows;
