@@ -210,12 +210,25 @@ mod tests {
         p
     }
 
+    fn area(p: &[Vector], tris: &[[u32; 3]]) -> f64 {
+        tris.iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| p[i as usize]);
+                0.5 * (b - a).cross(c - a).y as f64
+            })
+            .sum()
+    }
+
     #[test]
     fn a_lattice_is_triangulated_whole_and_counter_clockwise() {
         let pts = lattice(8, 0.1);
         let tris = triangulate(&pts).unwrap();
-        // A convex n x n lattice: 2 (n-1)^2 triangles.
-        assert_eq!(tris.len(), 2 * 7 * 7);
+        // The whole 0.7 m square is covered (the jitter adds slivers along the hull).
+        assert!(
+            (area(&pts, &tris) / 0.49 - 1.0).abs() < 0.01,
+            "{}",
+            area(&pts, &tris)
+        );
         for t in &tris {
             let [a, b, c] = t.map(|i| pts[i as usize]);
             assert!((b - a).cross(c - a).y > 0.0, "{t:?}");
@@ -232,12 +245,18 @@ mod tests {
             .collect();
         pts.extend(far);
         let tris = triangulate(&pts).unwrap();
-        assert_eq!(tris.len(), 2 * 2 * 5 * 5);
+        // Two 0.5 m squares, nothing between them.
+        assert!(
+            (area(&pts, &tris) / 0.5 - 1.0).abs() < 0.01,
+            "{}",
+            area(&pts, &tris)
+        );
         let longest = tris
             .iter()
             .map(|t| longest_edge(&pts, t))
             .fold(0.0, f64::max);
-        assert!(longest < 0.2, "{longest}");
+        // (Hull slivers along a jittered row span two lattice steps; the gap is 1.5 m.)
+        assert!(longest < 0.25, "{longest}");
     }
 
     #[test]
