@@ -91,8 +91,11 @@ pub enum SetupError {
     /// A generated cap's sizes make no cap.
     #[error(
         "no cap of radius {radius} m, height {height} m, {rings} rings and {vertex_count} \
-         vertices: radius and height must be > 0 and finite, rings >= 1, and every ring needs \
-         3 vertices (vertex_count at least about 1.25 rings (rings + 1) + 1)"
+         vertices: radius and height must be > 0 and finite, rings in [1, {max_rings}], \
+         vertex_count at most {max_points}, and every ring needs 3 vertices (vertex_count at \
+         least about 1.25 rings (rings + 1) + 1)",
+        max_rings = crate::generate::MAX_CAP_RINGS,
+        max_points = crate::blob::MAX_BLOB_POINTS
     )]
     CapSize {
         /// The cap's radius, m.

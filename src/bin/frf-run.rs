@@ -414,6 +414,16 @@ fn write_sv(blob: &frf::Blob, path: &Path) -> Result<(), String> {
     .map_err(|e| e.to_string())
 }
 
+/// What `--params` prints: the fluid parameters' table, then the bounds on everything else a
+/// scene, config or terrain file sets.
+fn params_text() -> String {
+    format!(
+        "Fluid parameters:\n\n{}\nFile bounds (scene, config and terrain files):\n\n{}",
+        frf::FluidParams::markdown_table(),
+        frf::io::bounds::markdown_table()
+    )
+}
+
 /// Prints to standard output for `--help` and `--params`, quietly on a closed pipe.
 fn print_or_quit(text: &str) -> ExitCode {
     match emit(&mut std::io::stdout().lock(), text.trim_end_matches('\n')) {
@@ -426,7 +436,7 @@ fn main() -> ExitCode {
     let args = match parse_args(std::env::args_os().skip(1)) {
         Ok(Asked::Run(a)) => a,
         Ok(Asked::Help) => return print_or_quit(USAGE),
-        Ok(Asked::Params) => return print_or_quit(&frf::FluidParams::markdown_table()),
+        Ok(Asked::Params) => return print_or_quit(&params_text()),
         Err(e) => {
             let _ = writeln!(std::io::stderr(), "frf-run: {e}\n\n{USAGE}");
             return ExitCode::from(2);

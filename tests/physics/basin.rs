@@ -27,12 +27,27 @@ fn kinetic_energy(params: FluidParams, seconds: Real) -> Vec<Real> {
         .build(&ground)
         .unwrap();
     let mut pipe = FrfPipeline::new();
-    (0..(seconds * 60.0) as usize)
+    let ke = (0..(seconds * 60.0) as usize)
         .map(|_| {
             pipe.step(&mut blob, &ground, G, DT);
             blob.kinetic_energy()
         })
-        .collect()
+        .collect::<Vec<_>>();
+    if std::env::var("FRF_BASIN_DEBUG").is_ok() {
+        let mut rows: Vec<(Real, Real, Real)> = blob
+            .control_points()
+            .iter()
+            .zip(blob.velocities())
+            .map(|(p, v)| ((p.x * p.x + p.z * p.z).sqrt(), v.length(), p.y))
+            .collect();
+        rows.sort_by(|a, b| b.1.total_cmp(&a.1));
+        for r in rows.iter().take(12) {
+            eprintln!("fast: r {:.2} |u| {:.3} y {:.2}", r.0, r.1, r.2);
+        }
+        let mean = rows.iter().map(|r| r.1).sum::<Real>() / rows.len() as Real;
+        eprintln!("mean speed {mean:.4}");
+    }
+    ke
 }
 
 /// A calibrated pool in the 30-degree basin comes to rest: its kinetic energy falls under 1e-3
@@ -65,6 +80,9 @@ fn calibrated_pool_in_basin_comes_to_rest() {
         let ke = kinetic_energy(params, 30.0);
         let peak = ke.iter().copied().fold(0.0, Real::max);
         let last = *ke.last().unwrap();
+        for (k, e) in ke.iter().enumerate().step_by(300) {
+            eprintln!("basin {name}: {:>4.1} s {:.2e}", k as Real / 60.0, e / peak);
+        }
         eprintln!(
             "basin {name}: kinetic energy at 30 s {:.2e} of its peak",
             last / peak

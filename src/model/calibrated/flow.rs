@@ -85,6 +85,19 @@ impl FilmLaw {
         (g_t - grad_t * g_normal, g_normal)
     }
 
+    /// The well-balanced drive, m/s^2: [`drive`](Self::drive)'s `a` less the curvature term
+    /// `h grad_s g_n` ([`normal_gravity_gradient`]) in the tangent plane of `normal`, so that
+    /// `a = -|g| grad_s (y + n_y h)`, zero under a flat free surface on any ground. On a plane
+    /// (`grad_s g_n = 0`) it is `a` to the bit.
+    #[inline]
+    pub(crate) fn balanced(drive: Vector, normal: Vector, h: Real, curvature: Vector) -> Vector {
+        if curvature == Vector::ZERO || !(h > 0.0) {
+            return drive;
+        }
+        let c = curvature - normal * curvature.dot(normal);
+        drive - c * h
+    }
+
     /// The yield thickness `h_c = tau_y / (rho |a|)`, m (infinite where nothing drives).
     #[inline]
     pub(crate) fn yield_thickness(&self, drive: Vector) -> Real {
@@ -187,6 +200,117 @@ pub(crate) fn smooth_velocities(
             let mean = sum[i] / norm[i];
             velocity[i] = velocity[i] + (mean - velocity[i]) * blend;
         }
+    }
+}
+
+/// The ground's normal at each point on the ground, smoothed at the kernel's scale: the unit
+/// vector along `sum_j (v_j / h*_j) W_ij n_j` (the partition-of-unity mean of the neighbours'
+/// normals, itself included), into `out`.
+///
+/// The drive's two parts must be seen at one scale for a lake at rest to be a steady state:
+/// the free surface's slope `g_n grad_s h` is a kernel estimate, smooth over a support
+/// radius, while a point's own normal is its ground triangle's, a piecewise-constant field.
+/// On a curved heightfield (the basin's 30-degree sides over 0.31 m cells) the gravity along
+/// the ground `g_t` then jumps from one cell to the next, which no smooth thickness gradient
+/// balances: with the well-balanced drive and each point's own normal, a deep glue pool in
+/// the basin kept 1.2e-2 of its peak kinetic energy at 30 s, with the smoothed normal 6.3e-3.
+/// On a plane (every neighbour's normal the point's own) it is the point's normal to the bit.
+/// Points in the air keep their own.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn smooth_normals(
+    pairs: &[super::neighbours::Pair],
+    weights: &[Real],
+    shares: &[Real],
+    raw: &[Real],
+    self_weight: Real,
+    on_ground: &[bool],
+    normals: &[Vector],
+    out: &mut Vec<Vector>,
+) {
+    let area = |i: usize| {
+        if raw[i] > 0.0 {
+            shares[i] / raw[i]
+        } else {
+            0.0
+        }
+    };
+    out.clear();
+    out.extend(
+        normals
+            .iter()
+            .enumerate()
+            .map(|(i, n)| *n * (area(i) * self_weight)),
+    );
+    // Whether a point has a neighbour on other ground (a different normal).
+    let mut bent = vec![false; normals.len()];
+    for (p, &w) in pairs.iter().zip(weights) {
+        let (i, j) = (p.i as usize, p.j as usize);
+        if !(on_ground[i] && on_ground[j]) {
+            continue;
+        }
+        out[i] += normals[j] * (area(j) * w);
+        out[j] += normals[i] * (area(i) * w);
+        if normals[i] != normals[j] {
+            bent[i] = true;
+            bent[j] = true;
+        }
+    }
+    for i in 0..normals.len() {
+        let mean = out[i].normalize_or_zero();
+        out[i] = if on_ground[i] && bent[i] && mean != Vector::ZERO {
+            mean
+        } else {
+            normals[i]
+        };
+    }
+}
+
+/// The surface gradient of `g_n = -g . n` (the part of gravity across the ground), 1/s^2 per
+/// m, at each point on the ground: `sum_j (v_j / h*_j) (g_n,j - g_n,i) grad_i W_ij` (the
+/// difference form, which is exact for a uniform field), into `out`.
+///
+/// It is the curvature term of the lake at rest. With `eta = y + n_y h` the height of the
+/// free surface over a point (along its normal), the drive `a = g_t - g_n grad_s h` is
+/// `-|g| (grad_s eta - h grad_s n_y)`: on curved ground it keeps `h grad_s g_n` where a lake
+/// with a flat surface must feel nothing (a pool 2 m deep on the basin's bend, `n_y` turning
+/// by 0.035 a metre: 0.7 m/s^2 towards the middle). The thin-film law drops that term (it
+/// is `h` times the curvature, small against the slope for a film); the drive
+/// [`FilmLaw::balanced`] takes it out, so a lake is a steady state on any ground. Points in the
+/// air have none.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn normal_gravity_gradient(
+    pairs: &[super::neighbours::Pair],
+    shares: &[Real],
+    raw: &[Real],
+    support: Real,
+    on_ground: &[bool],
+    normals: &[Vector],
+    gravity: Vector,
+    out: &mut Vec<Vector>,
+) {
+    let area = |i: usize| {
+        if raw[i] > 0.0 {
+            shares[i] / raw[i]
+        } else {
+            0.0
+        }
+    };
+    let gn = |i: usize| (-gravity.dot(normals[i])).max(0.0);
+    out.clear();
+    out.resize(normals.len(), Vector::ZERO);
+    for p in pairs {
+        let (i, j) = (p.i as usize, p.j as usize);
+        if !(on_ground[i] && on_ground[j]) {
+            continue;
+        }
+        let diff = gn(j) - gn(i);
+        if diff == 0.0 {
+            continue;
+        }
+        // grad_i W_ij = s (P_i - P_j), grad_j W_ji = -s (P_i - P_j).
+        let s = super::thickness::wendland_slope_over_r(p.r, support);
+        out[i] += p.d * (area(j) * diff * s);
+        out[j] += p.d * (area(i) * diff * s);
     }
 }
 
@@ -357,6 +481,101 @@ mod tests {
         assert_eq!(
             wave_step(&honey, support, &[h], &[g], &[Vector::X], &[false]),
             Real::INFINITY
+        );
+    }
+
+    /// A lake at rest is a steady state on curved, triangulated ground: a valley (a flat
+    /// floor bending into a 30-degree side, softplus-joined, as the basin tests' ground) cut
+    /// into 0.31 m cells of constant normal (a heightfield's), under a flat free surface at
+    /// 2.3 m, 0.5 m point spacing. Away from the rims, the thin-film drive `g_t - g_n grad h`
+    /// is the curvature term `|g| h grad_s n_y` (measured: 0.81 m/s^2 at the most with each
+    /// point's triangle normal, 0.68 with the smoothed normals; the closed form at the bend's
+    /// middle, `9.81 * 1.98 m * 0.035 /m`, is 0.68); the well-balanced drive leaves the
+    /// kernel's error alone (0.067 measured).
+    #[test]
+    fn a_lake_at_rest_feels_no_drive_on_curved_ground() {
+        use super::super::neighbours::Grid;
+        use super::super::thickness::{support_radius, wendland, Estimate};
+        let tan = 30f32.to_radians().tan();
+        let softplus = |u: Real| if u > 20.0 { u } else { u.exp().ln_1p() };
+        let ground = |x: Real| tan * softplus(x);
+        let cell = 0.3125;
+        // The cell's ends and normal (constant over it, as on a heightfield).
+        let cell_of = |x: Real| {
+            let x0 = (x / cell).floor() * cell;
+            let (y0, y1) = (ground(x0), ground(x0 + cell));
+            let n = Vector::new(-(y1 - y0), cell, 0.0).normalize();
+            (x0, y0, y1, n)
+        };
+        let (top, s) = (2.3, 0.5);
+        let (mut pts, mut shares, mut normals, mut h0) = (vec![], vec![], vec![], vec![]);
+        for a in -14..=14 {
+            for b in -10..=10 {
+                let (x, z) = (a as Real * s + 0.01, b as Real * s);
+                let (x0, y0, y1, n) = cell_of(x);
+                let y = y0 + (y1 - y0) * (x - x0) / cell;
+                // The normal line's length to the free surface, with the smooth ground's
+                // normal (the lake's true thickness).
+                let e = 1e-3;
+                let smooth =
+                    Vector::new(-(ground(x + e) - ground(x - e)), 2.0 * e, 0.0).normalize();
+                let h = (top - y) / smooth.y;
+                if h <= 0.0 {
+                    continue;
+                }
+                pts.push(Vector::new(x, y, z));
+                shares.push(h * s * s / n.y);
+                normals.push(n);
+                h0.push(h);
+            }
+        }
+        let support = support_radius(&shares, &h0, &mut Vec::new());
+        let mut pairs = Vec::new();
+        Grid::default().pairs(&pts, support, &mut pairs);
+        let mut e = Estimate::default();
+        e.compute(&shares, &pairs, support);
+        let on = vec![true; pts.len()];
+        let mut smooth = Vec::new();
+        smooth_normals(
+            &pairs,
+            &e.weights,
+            &shares,
+            &e.raw,
+            wendland(0.0, support),
+            &on,
+            &normals,
+            &mut smooth,
+        );
+        let g = Vector::new(0.0, -9.81, 0.0);
+        let mut curv = Vec::new();
+        normal_gravity_gradient(
+            &pairs, &shares, &e.raw, support, &on, &normals, g, &mut curv,
+        );
+        let (mut own, mut smoothed, mut balanced): (Real, Real, Real) = (0.0, 0.0, 0.0);
+        for i in 0..pts.len() {
+            // Away from the rims (the kernel's truncation there is another matter).
+            let p = pts[i];
+            if p.z.abs() > 2.0 || !(-4.0..=2.5).contains(&p.x) {
+                continue;
+            }
+            let bal = FilmLaw::balanced(
+                FilmLaw::drive(g, smooth[i], e.gradient[i]).0,
+                smooth[i],
+                e.thickness[i],
+                curv[i],
+            );
+            balanced = balanced.max(bal.length());
+            own = own.max(FilmLaw::drive(g, normals[i], e.gradient[i]).0.length());
+            smoothed = smoothed.max(FilmLaw::drive(g, smooth[i], e.gradient[i]).0.length());
+        }
+        eprintln!("lake at rest: drive {own} m/s^2 (own normals), {smoothed} (smoothed), {balanced} (balanced)");
+        assert!(
+            own > 0.5 && smoothed > 0.5,
+            "the thin-film drive: {own} {smoothed}"
+        );
+        assert!(
+            balanced < 0.1 && balanced < 0.15 * own,
+            "balanced: {balanced}"
         );
     }
 

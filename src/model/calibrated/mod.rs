@@ -237,6 +237,29 @@ fn flow_velocities(blob: &Blob, st: &mut CalibratedState, law: &FilmLaw, gravity
     st.film.clear();
     st.film.resize(n, Vector::ZERO);
     st.external.resize(n, Vector::ZERO);
+    // The smoothed normals borrow the XSPH sum's scratch (filled again before it is used).
+    let mut ground = std::mem::take(&mut st.mean_velocity);
+    flow::smooth_normals(
+        &st.pairs,
+        &st.estimate.weights,
+        &st.shares,
+        &st.estimate.raw,
+        thickness::wendland(0.0, st.support),
+        &blob.supported,
+        &st.normals,
+        &mut ground,
+    );
+    let mut curvature = Vec::new();
+    flow::normal_gravity_gradient(
+        &st.pairs,
+        &st.shares,
+        &st.estimate.raw,
+        st.support,
+        &blob.supported,
+        &st.normals,
+        gravity,
+        &mut curvature,
+    );
     for i in 0..n {
         if !blob.supported[i] {
             st.drive[i] = Vector::ZERO;
@@ -244,11 +267,13 @@ fn flow_velocities(blob: &Blob, st: &mut CalibratedState, law: &FilmLaw, gravity
             continue;
         }
         let gradient = st.estimate.gradient[i] + st.external[i];
-        let (a, gn) = FilmLaw::drive(gravity, st.normals[i], gradient);
+        let (a, gn) = FilmLaw::drive(gravity, ground[i], gradient);
+        let a = FilmLaw::balanced(a, ground[i], st.estimate.thickness[i], curvature[i]);
         st.drive[i] = a;
         st.g_normal[i] = gn;
         st.film[i] = law.velocity(a, st.estimate.thickness[i]);
     }
+    st.mean_velocity = ground;
 }
 
 /// The velocities of a sub-step of `h` s: each point's own relaxes towards the film law's over
