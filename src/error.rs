@@ -325,3 +325,22 @@ pub enum BlobError {
         count: usize,
     },
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A cap's size error names the upper bounds too: the most rings and vertices.
+    #[test]
+    fn cap_size_names_its_upper_bounds() {
+        let e = SetupError::CapSize {
+            radius: 1.0,
+            height: 0.5,
+            rings: 300,
+            vertex_count: 200_000,
+        }
+        .to_string();
+        assert!(e.contains("rings in [1, 250]"), "{e}");
+        assert!(e.contains("vertex_count at most 100000"), "{e}");
+    }
+}

@@ -464,3 +464,21 @@ fn main() -> ExitCode {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--params` shows the fluid parameters' table and every file bound's row, with its
+    /// range.
+    #[test]
+    fn params_show_the_fluid_parameters_and_the_file_bounds() {
+        let text = params_text();
+        assert!(text.contains(&frf::FluidParams::markdown_table()));
+        for b in frf::io::bounds::FILE_BOUNDS {
+            let row = format!("| {} | {} | {} |", b.keys, b.unit, b.range);
+            assert!(text.contains(&row), "{row} missing");
+        }
+        assert!(text.contains("100000"), "the blob's point bound");
+    }
+}

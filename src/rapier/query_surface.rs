@@ -563,24 +563,4 @@ impl SlidingSurface for QuerySurface<'_> {
     fn revision(&self) -> u64 {
         self.revision
     }
-
-    /// The union of the ground colliders' boxes (each its shape's box at its pose, as
-    /// [`crate::ParrySurface`] gives it): `None` when the filter lets no collider through or
-    /// one of them is unbounded (a half-space). Taken over every leaf of the pipeline's tree
-    /// that the ground filter passes, in any order (a union of boxes does not hang on it).
-    fn bounds(&self) -> Option<Aabb> {
-        let q = self.ground;
-        let mut all: Option<Aabb> = None;
-        for leaf in q.bvh.leaves(|_| true) {
-            let Some((co, h)) = q.colliders.get_unknown_gen(leaf) else {
-                continue;
-            };
-            if !q.filter.test(q.bodies, h, co) {
-                continue;
-            }
-            let b = crate::ground::surface::bounds_of(co.shape(), co.position())?;
-            all = Some(all.map_or(b, |a| a.merged(&b)));
-        }
-        all
-    }
 }

@@ -53,14 +53,18 @@ fn kinetic_energy(params: FluidParams, seconds: Real) -> Vec<Real> {
 /// A calibrated pool in the 30-degree basin comes to rest: its kinetic energy falls under 1e-3
 /// of its peak within 30 s, for a glue (1200 kg/m^3, 2000 Pa s) and for honey.
 ///
-/// FAILS, not fixed (ignored so the binary stays green; run with `--ignored`). Measured at
-/// 30 s: glue 2.8e-2 of the peak, flat since 15 s (a mean speed of 2 cm/s, the fastest points
-/// at 0.1-0.15 m/s near the foot of the sides, r = 3-5 m: currents the kernel's thickness on
-/// curved ground drives in a deep layer); honey 0.87-0.98 of the peak for 30 s, its surface
-/// swinging between 2.49 and 2.92 m (the layer's friction `3 mu u / h` is the steady
-/// parabola's, 130 s of viscous time at 2.3 m; a friction over the Stokes layer of the layer's
-/// wave time, tried, made honey decay with an e-folding of 21 s but broke the dam break's
-/// momentum budget, +660 %, and was dropped).
+/// FAILS, not fixed (ignored so the binary stays green; run with `--ignored`). The drive is
+/// now well-balanced (a lake under a flat surface feels 0.067 m/s^2 on the bend instead of
+/// 0.81: `flow.rs`'s lake-at-rest test), which took glue at 30 s from 3.2e-2 of its peak to
+/// 6.3e-3 (lava, 2600 kg/m^3 and 1000 Pa s: 5.0e-2 to 2.0e-2), but not under 1e-3: glue keeps
+/// a mean speed of 1.1 cm/s, the fastest points 0.05-0.09 m/s over the bend (r = 4-5.5 m),
+/// flat from 8 s. Honey does not come to rest at all: its kinetic energy rises again after the
+/// slump, from 0.21 of its peak at 4 s to 0.6-0.7 from 12 s on (mean speed 0.34 m/s at 30 s),
+/// with gravity the only force: the inertial layer's step gains energy there (measured before
+/// the balanced drive too: 0.84-0.99). Its friction `3 mu u / h` is the steady parabola's,
+/// 130 s of viscous time at 2.3 m; the sloshing's Stokes layer (0.12 m at a 3.4 s period)
+/// would damp it in about 20 s, but a friction over it, tried, broke the dam break's momentum
+/// budget (+660 %) and was dropped.
 #[test]
 #[ignore = "the calibrated pool in a basin does not come to rest yet (see the doc comment)"]
 fn calibrated_pool_in_basin_comes_to_rest() {

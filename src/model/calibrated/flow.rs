@@ -43,6 +43,16 @@ pub(crate) const MOVE_FRACTION: Real = 0.5;
 /// it (a Lagrangian CFL: no point overtakes another within a step).
 pub(crate) const DEFORM_FRACTION: Real = 0.2;
 
+/// The least cosine between two neighbours' ground normals for the pair to count in the
+/// smoothed normal and the curvature term (15 degrees): a heightfield's cell-to-cell turns
+/// are a few degrees; a sharper turn is a crease or a prop (a ball on the floor), where the
+/// layer is no thin film over gently curved ground.
+pub(crate) const GENTLE_TURN_COS: Real = 0.966;
+/// The most the curvature term may take off the drive, as a fraction of `g_n`: the thin-film
+/// identity behind it needs `h` times the curvature small (the basin's bend under 2.3 m of
+/// fluid: 0.07); over a prop's top far thinner than the fluid over it, it does not hold.
+pub(crate) const MAX_CURVATURE_SHARE: Real = 0.25;
+
 /// Hulme's factor `1 - 3/2 q + 1/2 q^3` for `q = h_c / h` below 1, else 0.
 #[inline]
 pub(crate) fn hulme(q: Real) -> Real {
@@ -87,15 +97,28 @@ impl FilmLaw {
 
     /// The well-balanced drive, m/s^2: [`drive`](Self::drive)'s `a` less the curvature term
     /// `h grad_s g_n` ([`normal_gravity_gradient`]) in the tangent plane of `normal`, so that
-    /// `a = -|g| grad_s (y + n_y h)`, zero under a flat free surface on any ground. On a plane
+    /// `a = -|g| grad_s (y + n_y h)`, zero under a flat free surface on gently curved ground;
+    /// the term is held to [`MAX_CURVATURE_SHARE`] of `g_normal` (m/s^2). On a plane
     /// (`grad_s g_n = 0`) it is `a` to the bit.
     #[inline]
-    pub(crate) fn balanced(drive: Vector, normal: Vector, h: Real, curvature: Vector) -> Vector {
+    pub(crate) fn balanced(
+        drive: Vector,
+        normal: Vector,
+        g_normal: Real,
+        h: Real,
+        curvature: Vector,
+    ) -> Vector {
         if curvature == Vector::ZERO || !(h > 0.0) {
             return drive;
         }
-        let c = curvature - normal * curvature.dot(normal);
-        drive - c * h
+        let c = (curvature - normal * curvature.dot(normal)) * h;
+        let most = MAX_CURVATURE_SHARE * g_normal;
+        let size = c.length();
+        if size > most {
+            drive - c * (most / size)
+        } else {
+            drive - c
+        }
     }
 
     /// The yield thickness `h_c = tau_y / (rho |a|)`, m (infinite where nothing drives).
@@ -248,6 +271,9 @@ pub(crate) fn smooth_normals(
         if !(on_ground[i] && on_ground[j]) {
             continue;
         }
+        if normals[i].dot(normals[j]) < GENTLE_TURN_COS {
+            continue;
+        }
         out[i] += normals[j] * (area(j) * w);
         out[j] += normals[i] * (area(i) * w);
         if normals[i] != normals[j] {
@@ -300,7 +326,7 @@ pub(crate) fn normal_gravity_gradient(
     out.resize(normals.len(), Vector::ZERO);
     for p in pairs {
         let (i, j) = (p.i as usize, p.j as usize);
-        if !(on_ground[i] && on_ground[j]) {
+        if !(on_ground[i] && on_ground[j]) || normals[i].dot(normals[j]) < GENTLE_TURN_COS {
             continue;
         }
         let diff = gn(j) - gn(i);
@@ -558,12 +584,8 @@ mod tests {
             if p.z.abs() > 2.0 || !(-4.0..=2.5).contains(&p.x) {
                 continue;
             }
-            let bal = FilmLaw::balanced(
-                FilmLaw::drive(g, smooth[i], e.gradient[i]).0,
-                smooth[i],
-                e.thickness[i],
-                curv[i],
-            );
+            let (a, gn) = FilmLaw::drive(g, smooth[i], e.gradient[i]);
+            let bal = FilmLaw::balanced(a, smooth[i], gn, e.thickness[i], curv[i]);
             balanced = balanced.max(bal.length());
             own = own.max(FilmLaw::drive(g, normals[i], e.gradient[i]).0.length());
             smoothed = smoothed.max(FilmLaw::drive(g, smooth[i], e.gradient[i]).0.length());

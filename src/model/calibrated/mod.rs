@@ -268,7 +268,7 @@ fn flow_velocities(blob: &Blob, st: &mut CalibratedState, law: &FilmLaw, gravity
         }
         let gradient = st.estimate.gradient[i] + st.external[i];
         let (a, gn) = FilmLaw::drive(gravity, ground[i], gradient);
-        let a = FilmLaw::balanced(a, ground[i], st.estimate.thickness[i], curvature[i]);
+        let a = FilmLaw::balanced(a, ground[i], gn, st.estimate.thickness[i], curvature[i]);
         st.drive[i] = a;
         st.g_normal[i] = gn;
         st.film[i] = law.velocity(a, st.estimate.thickness[i]);
