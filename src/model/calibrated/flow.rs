@@ -108,7 +108,7 @@ impl FilmLaw {
         h: Real,
         curvature: Vector,
     ) -> Vector {
-        if curvature == Vector::ZERO || !(h > 0.0) {
+        if curvature == Vector::ZERO || h.is_nan() || h <= 0.0 {
             return drive;
         }
         let c = (curvature - normal * curvature.dot(normal)) * h;
