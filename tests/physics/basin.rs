@@ -64,7 +64,12 @@ fn kinetic_energy(params: FluidParams, seconds: Real) -> Vec<Real> {
 /// the balanced drive too: 0.84-0.99). Its friction `3 mu u / h` is the steady parabola's,
 /// 130 s of viscous time at 2.3 m; the sloshing's Stokes layer (0.12 m at a 3.4 s period)
 /// would damp it in about 20 s, but a friction over it, tried, broke the dam break's momentum
-/// budget (+660 %) and was dropped.
+/// budget (+660 %) and was dropped. What keeps both moving is the XSPH blend (`flow.rs`'s
+/// `VELOCITY_BLEND`): the points move with the kernel's mean velocity while the momentum is
+/// each point's own, so gravity's work on the motion and the momentum's gain differ. With a
+/// blend of 0 glue falls to 9.9e-4 of its peak at 30 s and honey to 0.18; with 0.25, glue
+/// 1.5e-3; with 0.5, 2.2e-3. (The blend keeps a tongue on a slope from folding: honey on 30
+/// degrees folds 95 triangles with it, 460 without.)
 #[test]
 #[ignore = "the calibrated pool in a basin does not come to rest yet (see the doc comment)"]
 fn calibrated_pool_in_basin_comes_to_rest() {
