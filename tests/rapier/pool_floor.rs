@@ -131,7 +131,7 @@ fn assert_stays_on_the_floor(mu: f32, o: &OnFloor) {
 
 /// The scene: a 0.25 m steel ball through the 2.3 m glue lake (1200 kg/m^3, 2000 Pa s,
 /// sinking at Stokes' 0.43 m/s) stays on the floor ([`assert_stays_on_the_floor`]). Measured:
-/// 8.2 mm, 0.60 rad/s, 0.11 m/s after arriving at 0.43 m/s.
+/// 4.7 mm, 0.77 rad/s, 0.14 m/s after arriving at 0.43 m/s.
 #[test]
 fn steel_ball_reaching_a_calibrated_pool_floor_stays_on_it() {
     let o = sink_onto_the_floor(1200.0, 2000.0, 0.25, 8.0);
@@ -144,8 +144,9 @@ fn steel_ball_reaching_a_calibrated_pool_floor_stays_on_it() {
 /// FAILS, not fixed (ignored; run with `--ignored`). The lava lake held only by the timing of
 /// its 5 s settling: measured before the well-balanced drive (the lake let settle 7 s) and
 /// after it (5 s and 10 s), the ball arrives at 0.06-0.62 m/s and the lake's flow at the floor
-/// rolls it at 0.80-0.92 m/s, 3.6-4.8 rad/s, within 0.3 s, then it stops (the same ball on the
-/// dry floor: under 0.1 m/s, 0.4 rad/s). The runny lake keeps sloshing
+/// rolls it at 0.80-0.92 m/s, 3.6-4.8 rad/s, within 0.3 s, then it stops (the same ball
+/// dropped at 0.62 m/s on the dry floor: under 0.1 m/s, 0.4 rad/s); with the momentum's
+/// lateral viscosity too, 1.19 m/s, 5.7 rad/s, 1.2 cm off the floor. The runny lake keeps sloshing
 /// (`tests/physics/basin.rs`) and rolled the ball at up to 11.6 rad/s, 1.1 cm off the floor.
 #[test]
 #[ignore = "the lake's flow at the floor rolls the ball (see the doc comment)"]
@@ -177,7 +178,9 @@ fn archimedes_draft(r: f32, rho_s: f32, rho_f: f32) -> f32 {
 /// A light ball (300 kg/m^3, R = 0.15 m) let go on the glue lake in the 30-degree basin floats
 /// at its Archimedes draft within 15 % after 20 s, the surface taken as the lake's SV within
 /// 0.5 m of the ball (the props test's draft, in the basin's deep pool). Measured: 0.101 m
-/// against 0.098. (On a honey lake, which keeps sloshing, 0.157 against 0.089: not held yet.)
+/// against 0.098 (0.102 with the momentum's lateral viscosity). (On a honey lake, which keeps
+/// sloshing, 0.157 against 0.089; now the lake carries the ball away, 3 surface vertices
+/// within 0.5 m of it after 20 s: not held yet.)
 #[test]
 fn light_ball_floats_at_its_draft_on_the_basin_lake() {
     let (r, rho_s, rho_f) = (0.15, 300.0, 1200.0);

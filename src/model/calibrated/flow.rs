@@ -226,6 +226,35 @@ pub(crate) fn smooth_velocities(
     }
 }
 
+/// The momentum's relaxation towards the motion's (XSPH-blended) velocity over the lateral
+/// viscous time `tau = H^2 / (4 pi^2 nu)` (the in-plane viscous stress of the layer at the
+/// kernel's shortest resolved wave, `2 pi / H`, which the depth-averaged film law drops):
+/// `u' = u + (u_x - u) dt / (tau + dt)`, per unit time, not per sub-step.
+///
+/// Without it the points move with the kernel's mean velocity while the momentum stays each
+/// point's own, so gravity's work on the motion and the momentum's gain differ: a deep pool
+/// in the basin never came to rest (glue 6.3e-3 of its peak kinetic energy at 30 s, honey's
+/// rising again to 0.6-0.7). Points in the air keep theirs.
+pub(crate) fn lateral_viscosity(
+    momentum: &mut [Vector],
+    motion: &[Vector],
+    on_ground: &[bool],
+    nu: Real,
+    support: Real,
+    dt: Real,
+) {
+    let tau = support * support / (4.0 * std::f32::consts::PI * std::f32::consts::PI * nu);
+    if !(tau >= 0.0) || !tau.is_finite() {
+        return;
+    }
+    let k = dt / (tau + dt);
+    for ((u, ux), g) in momentum.iter_mut().zip(motion).zip(on_ground) {
+        if *g {
+            *u += (*ux - *u) * k;
+        }
+    }
+}
+
 /// The ground's normal at each point on the ground, smoothed at the kernel's scale: the unit
 /// vector along `sum_j (v_j / h*_j) W_ij n_j` (the partition-of-unity mean of the neighbours'
 /// normals, itself included), into `out`.

@@ -311,6 +311,14 @@ fn relaxed_velocities(blob: &Blob, st: &mut CalibratedState, law: &FilmLaw, h: R
         &mut st.mean_velocity,
         &mut st.scratch,
     );
+    flow::lateral_viscosity(
+        &mut st.relaxed,
+        &st.next,
+        &blob.supported,
+        law.nu,
+        st.support,
+        h,
+    );
     let mut re: Real = 0.0;
     for i in 0..n {
         if blob.supported[i] {
