@@ -234,7 +234,9 @@ pub(crate) fn smooth_velocities(
 /// Without it the points move with the kernel's mean velocity while the momentum stays each
 /// point's own, so gravity's work on the motion and the momentum's gain differ: a deep pool
 /// in the basin never came to rest (glue 6.3e-3 of its peak kinetic energy at 30 s, honey's
-/// rising again to 0.6-0.7). Points in the air keep theirs.
+/// rising again to 0.6-0.7); with it glue is under 1e-3 from 12 s. A thin or very viscous
+/// layer has `tau` far below a sub-step (glue at H = 1.5 m: 0.03 s) and moves as one; honey's
+/// is 4 s. Points in the air keep theirs.
 pub(crate) fn lateral_viscosity(
     momentum: &mut [Vector],
     motion: &[Vector],
@@ -244,7 +246,7 @@ pub(crate) fn lateral_viscosity(
     dt: Real,
 ) {
     let tau = support * support / (4.0 * std::f32::consts::PI * std::f32::consts::PI * nu);
-    if !(tau >= 0.0) || !tau.is_finite() {
+    if tau.is_nan() || tau < 0.0 || tau.is_infinite() {
         return;
     }
     let k = dt / (tau + dt);
