@@ -91,8 +91,11 @@ pub enum SetupError {
     /// A generated cap's sizes make no cap.
     #[error(
         "no cap of radius {radius} m, height {height} m, {rings} rings and {vertex_count} \
-         vertices: radius and height must be > 0 and finite, rings >= 1, and every ring needs \
-         3 vertices (vertex_count at least about 1.25 rings (rings + 1) + 1)"
+         vertices: radius and height must be > 0 and finite, rings in [1, {max_rings}], \
+         vertex_count at most {max_points}, and every ring needs 3 vertices (vertex_count at \
+         least about 1.25 rings (rings + 1) + 1)",
+        max_rings = crate::generate::MAX_CAP_RINGS,
+        max_points = crate::blob::MAX_BLOB_POINTS
     )]
     CapSize {
         /// The cap's radius, m.
@@ -321,4 +324,23 @@ pub enum BlobError {
         /// How many found none.
         count: usize,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A cap's size error names the upper bounds too: the most rings and vertices.
+    #[test]
+    fn cap_size_names_its_upper_bounds() {
+        let e = SetupError::CapSize {
+            radius: 1.0,
+            height: 0.5,
+            rings: 300,
+            vertex_count: 200_000,
+        }
+        .to_string();
+        assert!(e.contains("rings in [1, 250]"), "{e}");
+        assert!(e.contains("vertex_count at most 100000"), "{e}");
+    }
 }

@@ -35,44 +35,58 @@ fn kinetic_energy(params: FluidParams, seconds: Real) -> Vec<Real> {
         .collect()
 }
 
-/// A calibrated pool in the 30-degree basin comes to rest: its kinetic energy falls under 1e-3
-/// of its peak within 30 s, for a glue (1200 kg/m^3, 2000 Pa s) and for honey.
-///
-/// FAILS, not fixed (ignored so the binary stays green; run with `--ignored`). Measured at
-/// 30 s: glue 2.8e-2 of the peak, flat since 15 s (a mean speed of 2 cm/s, the fastest points
-/// at 0.1-0.15 m/s near the foot of the sides, r = 3-5 m: currents the kernel's thickness on
-/// curved ground drives in a deep layer); honey 0.87-0.98 of the peak for 30 s, its surface
-/// swinging between 2.49 and 2.92 m (the layer's friction `3 mu u / h` is the steady
-/// parabola's, 130 s of viscous time at 2.3 m; a friction over the Stokes layer of the layer's
-/// wave time, tried, made honey decay with an e-folding of 21 s but broke the dam break's
-/// momentum budget, +660 %, and was dropped).
-#[test]
-#[ignore = "the calibrated pool in a basin does not come to rest yet (see the doc comment)"]
-fn calibrated_pool_in_basin_comes_to_rest() {
-    for (name, params) in [
-        (
-            "glue",
-            FluidParams {
-                density: 1200.0,
-                viscosity: 2000.0,
-                yield_stress: 0.0,
-                model: frf::params::ModelKind::Calibrated,
-                ..FluidParams::default()
-            },
-        ),
-        ("honey", FluidParams::preset(Material::Honey)),
-    ] {
-        let ke = kinetic_energy(params, 30.0);
-        let peak = ke.iter().copied().fold(0.0, Real::max);
-        let last = *ke.last().unwrap();
-        eprintln!(
-            "basin {name}: kinetic energy at 30 s {:.2e} of its peak",
-            last / peak
-        );
-        assert!(
-            last < 1e-3 * peak,
-            "{name}: {} of the peak at 30 s",
-            last / peak
-        );
+fn glue() -> FluidParams {
+    FluidParams {
+        density: 1200.0,
+        viscosity: 2000.0,
+        yield_stress: 0.0,
+        model: frf::params::ModelKind::Calibrated,
+        ..FluidParams::default()
     }
+}
+
+/// The largest kinetic energy from `from` s on, over the peak of the whole run (and prints the
+/// run every 5 s).
+fn left_after(name: &str, ke: &[Real], from: Real) -> Real {
+    let peak = ke.iter().copied().fold(0.0, Real::max);
+    for (k, e) in ke.iter().enumerate().step_by(300) {
+        eprintln!("basin {name}: {:>5.1} s {:.2e}", k as Real / 60.0, e / peak);
+    }
+    let tail = ke[(from * 60.0) as usize..]
+        .iter()
+        .copied()
+        .fold(0.0, Real::max);
+    tail / peak
+}
+
+/// A glue pool (1200 kg/m^3, 2000 Pa s) in the 30-degree basin comes to rest: from 12 s on its
+/// kinetic energy stays under 1e-3 of its peak (the slump's, at about 2 s). The viscous time
+/// of the 2.3 m layer is `h^2 / (3 nu)` = 1.1 s, so a lake at rest that is a steady state of
+/// the scheme is still within a few of them. Measured: 8.2e-4 at 10 s, 3.6e-4 at 15 s,
+/// 3.0e-4 at 20 s. Before the well-balanced drive (`flow::FilmLaw::balanced`) and the
+/// momentum's lateral viscosity (`flow::lateral_viscosity`) it stalled at 2.8e-2 from 15 s
+/// (mean 2 cm/s, the fastest points 0.1-0.15 m/s over the bend); with the drive alone at
+/// 6.3e-3 (the XSPH blend moving the points with the kernel's mean velocity while the
+/// momentum stayed each point's own).
+#[test]
+fn calibrated_glue_pool_in_basin_comes_to_rest() {
+    let left = left_after("glue", &kinetic_energy(glue(), 20.0), 12.0);
+    assert!(left < 1e-3, "glue: {left} of the peak after 12 s");
+}
+
+/// A honey pool in the basin comes to rest: its kinetic energy under 1e-3 of its peak within
+/// 120 s.
+///
+/// FAILS, not fixed (ignored; run with `--ignored`). Measured: 0.13 of the peak at 30 s,
+/// 1.4e-2 at 60 s, then flat at 5-6e-3 from 90 s to 120 s (before the fixes of the glue test:
+/// 0.84-0.99 for 30 s, the surface swinging between 2.49 and 2.92 m). Honey's friction
+/// `3 mu u / h` is the steady parabola's, 130 s of viscous time at 2.3 m; the sloshing's Stokes
+/// layer (0.12 m thick at a 3.4 s period) would damp it in about 20 s, but a friction over it,
+/// tried, broke the dam break's momentum budget (+660 %) and was dropped.
+#[test]
+#[ignore = "a honey pool in a basin does not come to rest within 120 s (see the doc comment)"]
+fn calibrated_honey_pool_in_basin_comes_to_rest() {
+    let ke = kinetic_energy(FluidParams::preset(Material::Honey), 120.0);
+    let left = left_after("honey", &ke, 119.0);
+    assert!(left < 1e-3, "honey: {left} of the peak at 120 s");
 }
