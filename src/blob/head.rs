@@ -21,6 +21,7 @@ use crate::math::Real;
 
 /// The head of a blob: the height and the squared speed its points' energy is bounded by.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct EnergyHead {
     /// The highest point, m.
     pub height: Real,
