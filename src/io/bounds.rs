@@ -254,4 +254,14 @@ mod tests {
         }
         assert_eq!(markdown_table().lines().count(), FILE_BOUNDS.len() + 2);
     }
+
+    /// The README's table of file bounds is the one the code enforces.
+    #[test]
+    fn the_readme_bounds_are_current() {
+        let readme = include_str!("../../README.md");
+        assert!(
+            readme.contains(&markdown_table()),
+            "README.md's file-bounds table is stale: paste the second table of `cargo run --bin frf-run -- --params`"
+        );
+    }
 }
