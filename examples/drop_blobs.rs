@@ -84,6 +84,9 @@ fn scene(sets: &[(String, String)]) -> Result<(PhysicsWorld, BlobSet), String> {
 /// The window: one fluid view per blob, the hills drawn from their heightfield collider.
 #[cfg(feature = "render")]
 fn main() {
+    // First, before any thread: lavapipe's memory grows with every frame (docs/TESTING.md).
+    frf::render::headless::avoid_lavapipe();
+    common::init_log();
     if let Err(e) = windowed() {
         eprintln!("drop_blobs: {e}");
         std::process::exit(1);

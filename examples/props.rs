@@ -137,6 +137,9 @@ fn scene(sets: &[(String, String)]) -> Result<(PhysicsWorld, BlobSet, Props), St
 /// pool (plain amber), the crates and the balls.
 #[cfg(feature = "render")]
 fn main() {
+    // First, before any thread: lavapipe's memory grows with every frame (docs/TESTING.md).
+    frf::render::headless::avoid_lavapipe();
+    common::init_log();
     if let Err(e) = windowed() {
         eprintln!("props: {e}");
         std::process::exit(1);

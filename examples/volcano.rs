@@ -91,6 +91,9 @@ async fn run() -> Result<(), String> {
     Ok(())
 }
 fn main() {
+    // First, before any thread: lavapipe's memory grows with every frame (docs/TESTING.md).
+    frf::render::headless::avoid_lavapipe();
+    common::init_log();
     if let Err(e) = block_on(run()) {
         eprintln!("volcano: {e}");
         std::process::exit(1);

@@ -1,5 +1,6 @@
-//! What the rapier examples share: `--set KEY=VALUE` on their blobs' parameters (with "did you
-//! mean" for a typo) and, in their text mode (built without the `render` feature), the command
+//! What the rapier examples share: a logger printing the library's messages on stderr,
+//! `--set KEY=VALUE` on their blobs' parameters (with "did you mean" for a typo) and, in their
+//! text mode (built without the `render` feature), the command
 //! line and the loop that prints one line per simulated second.
 
 // Each example uses a part: the windowed ones `--set` only, the text ones everything.
@@ -8,6 +9,43 @@
 use frf::rapier::{BlobSet, FluidPipeline};
 use frf::FluidParams;
 use rapier3d::prelude::PhysicsWorld;
+
+/// Prints the library's `log` records on stderr: `frf`'s notices (`info`: e.g. "no display:
+/// rendering headless into frames") and warnings, and only errors from the stack below (wgpu
+/// warns about driver details a user cannot act on).
+struct StderrLog;
+
+impl log::Log for StderrLog {
+    fn enabled(&self, meta: &log::Metadata) -> bool {
+        let ours = meta.target().starts_with("frf");
+        meta.level()
+            <= if ours {
+                log::Level::Info
+            } else {
+                log::Level::Error
+            }
+    }
+
+    fn log(&self, record: &log::Record) {
+        if !self.enabled(record.metadata()) {
+            return;
+        }
+        match record.level() {
+            log::Level::Info => eprintln!("{}", record.args()),
+            level => eprintln!("{}: {}", level.as_str().to_lowercase(), record.args()),
+        }
+    }
+
+    fn flush(&self) {}
+}
+
+/// Installs [`StderrLog`] (once; a second call does nothing).
+pub fn init_log() {
+    static LOG: StderrLog = StderrLog;
+    if log::set_logger(&LOG).is_ok() {
+        log::set_max_level(log::LevelFilter::Info);
+    }
+}
 
 /// Applies the `--set KEY=VALUE` pairs to `params` in order, then checks the whole: an error
 /// names the pair, and an unknown key gets the closest known one ("did you mean").

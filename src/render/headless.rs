@@ -4,8 +4,13 @@
 //!
 //! Without a display (no `DISPLAY` nor `WAYLAND_DISPLAY`) and without `--headless`, or when
 //! a display is set but no window can be opened on it (a dead X server, an Xvfb without GL,
-//! no GPU adapter for the window), a program says so on stderr, with the reason, and renders
-//! headless.
+//! no GPU adapter for the window), [`Surface::open`] says so through `log` (target
+//! `frf::render`: an `info` for no display, a `warn`, with the reason, for a window that
+//! failed) and renders headless. The examples install a logger that prints these on stderr.
+//!
+//! On lavapipe (Mesa's software Vulkan) memory grows with every frame; [`avoid_lavapipe`],
+//! called first thing in `main`, makes wgpu render on GL there instead, and a surface opened
+//! on lavapipe says so (a `warn`).
 
 pub use super::args::{CameraMode, Demo, HeadlessPlan, RenderArgs, DEFAULT_OUT, USAGE};
 use super::recording::Recorder;
@@ -27,6 +32,57 @@ pub fn display_available() -> bool {
             .any(|k| std::env::var_os(k).is_some_and(|v| !v.is_empty()))
     } else {
         true
+    }
+}
+
+/// The environment variable that lets a program render on lavapipe anyway (`1`).
+pub const ALLOW_LAVAPIPE: &str = "FRF_ALLOW_LAVAPIPE";
+
+/// Keeps wgpu off lavapipe, Mesa's software Vulkan driver, whose memory grows by some 10-25 MB
+/// with every frame kiss3d renders (Mesa 22.3: the growth is inside the driver, wgpu's own
+/// resources stay constant; see docs/TESTING.md), by asking the Vulkan loader (1.3.234 and
+/// later) to hide it: `VK_LOADER_DRIVERS_DISABLE=*lvp_icd*`. Hardware drivers stay visible;
+/// where lavapipe was the only Vulkan driver, wgpu renders on GL (llvmpipe), whose memory is
+/// flat. Nothing is changed when `VK_LOADER_DRIVERS_DISABLE` or `VK_LOADER_DRIVERS_SELECT` is
+/// already set, or when [`ALLOW_LAVAPIPE`] is `1`. Returns whether it set the variable.
+///
+/// It changes this process's environment: call it at the start of `main`, before any thread
+/// is started and before the first window or off-screen surface (the loader reads it then).
+pub fn avoid_lavapipe() -> bool {
+    let set = |k: &str| std::env::var_os(k).is_some();
+    if set("VK_LOADER_DRIVERS_DISABLE")
+        || set("VK_LOADER_DRIVERS_SELECT")
+        || std::env::var(ALLOW_LAVAPIPE).is_ok_and(|v| v == "1")
+    {
+        return false;
+    }
+    std::env::set_var("VK_LOADER_DRIVERS_DISABLE", "*lvp_icd*");
+    true
+}
+
+/// Whether kiss3d's GPU context runs on lavapipe (a Vulkan adapter whose driver is Mesa's
+/// llvmpipe), read from the adapter's report.
+fn on_lavapipe() -> bool {
+    use kiss3d::context::Context;
+    if !Context::is_initialized() {
+        return false;
+    }
+    let info = Context::get().adapter.get_info();
+    format!("{:?}", info.backend) == "Vulkan" && info.driver.contains("llvmpipe")
+}
+
+/// Says, once, that rendering runs on lavapipe and what that costs.
+fn warn_if_lavapipe() {
+    static WARNED: std::sync::Once = std::sync::Once::new();
+    if on_lavapipe() {
+        WARNED.call_once(|| {
+            log::warn!(
+                target: "frf::render",
+                "rendering on lavapipe (Mesa's software Vulkan): its memory grows with every \
+                 frame; frf::render::headless::avoid_lavapipe() at the start of main renders \
+                 on GL instead"
+            )
+        });
     }
 }
 
@@ -103,7 +159,8 @@ impl Surface {
         let headless = args.headless || {
             let none = !display_available();
             if none {
-                eprintln!(
+                log::info!(
+                    target: "frf::render",
                     "{name}: no display (neither DISPLAY nor WAYLAND_DISPLAY is set): rendering \
                      {what} into {}",
                     args.out.display()
@@ -113,8 +170,12 @@ impl Surface {
         };
         if !headless {
             match open_window(&format!("frf: {name}"), w, h).await {
-                Ok(window) => return Ok(Surface::Window(window)),
-                Err(why) => eprintln!(
+                Ok(window) => {
+                    warn_if_lavapipe();
+                    return Ok(Surface::Window(window));
+                }
+                Err(why) => log::warn!(
+                    target: "frf::render",
                     "{name}: cannot open a window ({why}): rendering {what} into {}",
                     args.out.display()
                 ),
@@ -148,6 +209,7 @@ impl Surface {
     ) -> Surface {
         // Single-sampled: with MSAA, llvmpipe's GL backend returned black frames.
         let surface = OffscreenSurface::new(width, height).await;
+        warn_if_lavapipe();
         Surface::Offscreen {
             surface,
             recorder,

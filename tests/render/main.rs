@@ -119,8 +119,13 @@ impl Rig {
     }
 }
 
+/// The GPU, one test at a time. Also keeps wgpu off lavapipe, as the examples do (its memory
+/// grows with every frame): under the lock, so that no other test's GPU context reads the
+/// environment meanwhile.
 fn lock() -> std::sync::MutexGuard<'static, ()> {
-    GPU.lock().unwrap_or_else(|e| e.into_inner())
+    let guard = GPU.lock().unwrap_or_else(|e| e.into_inner());
+    frf::render::headless::avoid_lavapipe();
+    guard
 }
 
 #[test]
