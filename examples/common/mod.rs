@@ -11,19 +11,14 @@ use frf::FluidParams;
 use rapier3d::prelude::PhysicsWorld;
 
 /// Prints the library's `log` records on stderr: `frf`'s notices (`info`: e.g. "no display:
-/// rendering headless into frames") and warnings, and only errors from the stack below (wgpu
-/// warns about driver details a user cannot act on).
+/// rendering headless into frames"), warnings and errors. The stack below is left out: wgpu
+/// logs, even as errors, the backends it tried and gave up on (no Vulkan driver, no EGL
+/// display) while it finds one that works.
 struct StderrLog;
 
 impl log::Log for StderrLog {
     fn enabled(&self, meta: &log::Metadata) -> bool {
-        let ours = meta.target().starts_with("frf");
-        meta.level()
-            <= if ours {
-                log::Level::Info
-            } else {
-                log::Level::Error
-            }
+        meta.target().starts_with("frf") && meta.level() <= log::Level::Info
     }
 
     fn log(&self, record: &log::Record) {
@@ -32,7 +27,8 @@ impl log::Log for StderrLog {
         }
         match record.level() {
             log::Level::Info => eprintln!("{}", record.args()),
-            level => eprintln!("{}: {}", level.as_str().to_lowercase(), record.args()),
+            log::Level::Warn => eprintln!("warning: {}", record.args()),
+            _ => eprintln!("error: {}", record.args()),
         }
     }
 

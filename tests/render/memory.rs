@@ -1,6 +1,8 @@
 //! Memory stays flat over a headless run: the peak resident memory after 240 frames of the
 //! volcano demo is within 20 % of the peak after 60 (a leak per frame, on whatever GPU driver
-//! the machine has, would grow it by the frame count).
+//! the machine has, would grow it by the frame count: 180 frames more, so 1 MB a frame on a
+//! ~700 MB process fails it). Through `crate::lock`, wgpu is kept off lavapipe, as in the
+//! examples (`frf::render::headless::avoid_lavapipe`); `memory.sh` checks every example.
 
 use frf::io::scene::Scene;
 use frf::rapier::BlobSet;
@@ -36,7 +38,7 @@ fn render_volcano(frames: usize) {
             "--steps-per-frame",
             "4",
             "--size",
-            "320x240",
+            "160x120",
         ]
         .map(String::from),
     )
