@@ -31,7 +31,7 @@ use frf::render::app::{self, RapierSim};
 use frf::render::{block_on, Demo, RenderArgs, SceneSetup};
 use std::path::PathBuf;
 
-/// The whole demo, for a headless run with no `--frames`: flight (about 1.5 s), landing,
+/// The whole demo, for a headless run with no `--frames`: flight (2 to 3 s), landing,
 /// the slide to the foot (some 30 s) and the mass at rest, in 90 frames of 30 steps.
 pub const DEMO: Demo = Demo {
     seconds: 45.0,
