@@ -31,7 +31,7 @@ use frf::render::app::{self, RapierSim};
 use frf::render::{block_on, Demo, RenderArgs, SceneSetup};
 use std::path::PathBuf;
 
-/// The whole demo, for a headless run with no `--frames`: flight (about 1.5 s), landing,
+/// The whole demo, for a headless run with no `--frames`: flight (2 to 3 s), landing,
 /// the slide to the foot (some 30 s) and the mass at rest, in 90 frames of 30 steps.
 pub const DEMO: Demo = Demo {
     seconds: 45.0,
@@ -91,6 +91,9 @@ async fn run() -> Result<(), String> {
     Ok(())
 }
 fn main() {
+    // First, before any thread: lavapipe's memory grows with every frame (docs/TESTING.md).
+    frf::render::headless::avoid_lavapipe();
+    common::init_log();
     if let Err(e) = block_on(run()) {
         eprintln!("volcano: {e}");
         std::process::exit(1);
