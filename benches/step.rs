@@ -362,33 +362,8 @@ PART         seed, scaling, sleep or coarse (default: all four); profile: 100 00
 /// The parts of the report.
 const PARTS: [&str; 5] = ["seed", "scaling", "sleep", "coarse", "profile"];
 
-/// `--quick` and the parts asked for, `None` for `--help`.
-fn parse_args() -> Result<Option<(bool, Vec<&'static str>)>, String> {
-    use lexopt::prelude::*;
-    let (mut quick, mut parts) = (false, Vec::new());
-    let mut p = lexopt::Parser::from_env();
-    while let Some(arg) = p.next().map_err(|e| e.to_string())? {
-        match arg {
-            Short('h') | Long("help") => return Ok(None),
-            Long("quick") => quick = true,
-            // `cargo bench` passes `--bench` to a bench without the default harness.
-            Long("bench") => {}
-            Value(v) => {
-                let v = v.to_string_lossy();
-                let part = PARTS
-                    .iter()
-                    .find(|p| **p == v)
-                    .ok_or(format!("unknown part {v} (one of {})", PARTS.join(", ")))?;
-                parts.push(*part);
-            }
-            _ => return Err(arg.unexpected().to_string()),
-        }
-    }
-    Ok(Some((quick, parts)))
-}
-
 fn main() {
-    let (quick, parts) = match parse_args() {
+    let (quick, parts) = match parse_args(&PARTS) {
         Ok(Some(a)) => a,
         Ok(None) => {
             println!("{USAGE}");

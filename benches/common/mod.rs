@@ -179,3 +179,30 @@ pub fn one_blob(n: usize, params: &FluidParams, ground: &ParrySurface) -> Vec<Bl
         .build(ground)
         .unwrap()]
 }
+
+/// `--quick` and the parts asked for (each one of `parts_known`), `None` for `--help`.
+pub fn parse_args(
+    parts_known: &[&'static str],
+) -> Result<Option<(bool, Vec<&'static str>)>, String> {
+    use lexopt::prelude::*;
+    let (mut quick, mut parts) = (false, Vec::new());
+    let mut p = lexopt::Parser::from_env();
+    while let Some(arg) = p.next().map_err(|e| e.to_string())? {
+        match arg {
+            Short('h') | Long("help") => return Ok(None),
+            Long("quick") => quick = true,
+            // `cargo bench` passes `--bench` to a bench without the default harness.
+            Long("bench") => {}
+            Value(v) => {
+                let v = v.to_string_lossy();
+                let part = parts_known.iter().find(|p| **p == v).ok_or(format!(
+                    "unknown part {v} (one of {})",
+                    parts_known.join(", ")
+                ))?;
+                parts.push(*part);
+            }
+            _ => return Err(arg.unexpected().to_string()),
+        }
+    }
+    Ok(Some((quick, parts)))
+}
