@@ -344,3 +344,38 @@ fn blob_spawned_under_heightfield_lands_on_it() {
         assert!((p.y - 0.1 * p.x).abs() < 1e-4, "{p:?} off the surface");
     }
 }
+
+/// A blob given far above steep ground is placed on it. Regression: a column landed from the
+/// fallback height (1e4 m) carried f32's rounding there (about 1 mm, the "outside" skin), so
+/// its landing point was judged inside the ground and the blob was refused (`NoSurface`) on the
+/// paper volcano's flank whenever the flank was more than the probe reach below. Over a grid of
+/// positions on the volcano and heights 2 to 40 m above its surface, every blob builds, with
+/// every control point within 1 cm of the surface below it.
+#[test]
+fn blob_given_high_above_steep_ground_is_placed_on_it() {
+    let config = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("Data/config.txt");
+    let mut scene = frf::io::scene::Scene::from_config(&config).expect("Data/config.txt loads");
+    let mut placed = 0;
+    for x in [8.0, 14.0, 20.0, 22.0, 26.0] {
+        for z in [-4.0, 3.0, 10.0] {
+            let Some(hit) = scene.surface.cast_down(Vector::new(x, 1.0e3, z), 2.0e3) else {
+                continue;
+            };
+            for above in [2.0, 10.0, 20.0, 40.0] {
+                scene.position = Vector::new(x, hit.point.y + above, z);
+                let blob = scene
+                    .blob()
+                    .unwrap_or_else(|e| panic!("({x}, {above} m above, {z}): {e}"));
+                for (i, p) in blob.control_points().iter().enumerate() {
+                    let d = depth(&scene.surface, *p);
+                    assert!(
+                        d.abs() < 0.01,
+                        "({x}, {above} m above, {z}): point {i} is {d} m off the surface"
+                    );
+                }
+                placed += 1;
+            }
+        }
+    }
+    assert!(placed >= 40, "only {placed} placements were on the volcano");
+}
