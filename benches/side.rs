@@ -299,17 +299,7 @@ PART         rays, calibrated, rapier or parallel (default: all; parallel needs
 const PARTS: [&str; 4] = ["rays", "calibrated", "rapier", "parallel"];
 
 fn main() {
-    let (quick, parts) = match parse_args(&PARTS) {
-        Ok(Some(a)) => a,
-        Ok(None) => {
-            println!("{USAGE}");
-            return;
-        }
-        Err(e) => {
-            eprintln!("side: {e}\n\n{USAGE}");
-            std::process::exit(2);
-        }
-    };
+    let (quick, parts) = args_or_exit("side", USAGE, &PARTS);
     let run = |p: &str| parts.is_empty() || parts.contains(&p);
     println!(
         "# frf side by side ({} build; medians of the quietest batch, us per step)\n",

@@ -363,17 +363,7 @@ PART         seed, scaling, sleep or coarse (default: all four); profile: 100 00
 const PARTS: [&str; 5] = ["seed", "scaling", "sleep", "coarse", "profile"];
 
 fn main() {
-    let (quick, parts) = match parse_args(&PARTS) {
-        Ok(Some(a)) => a,
-        Ok(None) => {
-            println!("{USAGE}");
-            return;
-        }
-        Err(e) => {
-            eprintln!("step: {e}\n\n{USAGE}");
-            std::process::exit(2);
-        }
-    };
+    let (quick, parts) = args_or_exit("step", USAGE, &PARTS);
     let run = |p: &str| parts.is_empty() || parts.contains(&p);
     println!(
         "# frf step benchmarks ({}, {} build)",

@@ -206,3 +206,23 @@ pub fn parse_args(
     }
     Ok(Some((quick, parts)))
 }
+
+/// [`parse_args`], or the usage text and an exit: 0 for `--help`, 2 (with the error) for bad
+/// arguments.
+pub fn args_or_exit(
+    name: &str,
+    usage: &str,
+    parts_known: &[&'static str],
+) -> (bool, Vec<&'static str>) {
+    match parse_args(parts_known) {
+        Ok(Some(a)) => a,
+        Ok(None) => {
+            println!("{usage}");
+            std::process::exit(0);
+        }
+        Err(e) => {
+            eprintln!("{name}: {e}\n\n{usage}");
+            std::process::exit(2);
+        }
+    }
+}

@@ -211,8 +211,9 @@ pub(super) fn orient_upwards(
     Ok(out)
 }
 
-/// Directed edges whose reverse is in no triangle, sorted.
-pub(super) fn boundary_edges(triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
+/// Directed edges whose reverse is in no triangle, sorted: a mesh's outline (a rest shape's
+/// footprint, a flow's rim).
+pub(crate) fn boundary_edges(triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
     let mut edges: Vec<[u32; 2]> = triangles
         .iter()
         .flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]])

@@ -106,7 +106,7 @@ fn trim(points: &[Vector], tris: &mut Vec<[u32; 3]>) {
     // Each pass removes the rim triangles that are too long; a removal exposes the ones
     // behind it to the next pass. A deep bay takes a pass per row of triangles.
     for _ in 0..256 {
-        let rim = rim_edges(tris);
+        let rim = crate::blob::boundary_edges(tris);
         let before = tris.len();
         tris.retain(|t| {
             let on_rim = (0..3).any(|k| rim.binary_search(&[t[k], t[(k + 1) % 3]]).is_ok());
@@ -116,20 +116,6 @@ fn trim(points: &[Vector], tris: &mut Vec<[u32; 3]>) {
             break;
         }
     }
-}
-
-/// The directed edges of `tris` whose reverse is in no triangle, sorted.
-pub(crate) fn rim_edges(tris: &[[u32; 3]]) -> Vec<[u32; 2]> {
-    let mut edges: Vec<[u32; 2]> = tris
-        .iter()
-        .flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]])
-        .collect();
-    edges.sort_unstable();
-    edges
-        .iter()
-        .filter(|e| edges.binary_search(&[e[1], e[0]]).is_err())
-        .copied()
-        .collect()
 }
 
 /// How whole a drawn surface is: its longest edge against the points' mean spacing, and its
@@ -148,7 +134,11 @@ pub fn surface_quality(blob: &crate::Blob) -> SurfaceQuality {
     let (points, tris) = (blob.surface_base(), blob.triangles());
     let spacing = mean_spacing(points, tris);
     let rim: Vec<u32> = {
-        let mut r: Vec<u32> = rim_edges(tris).iter().flatten().copied().collect();
+        let mut r: Vec<u32> = crate::blob::boundary_edges(tris)
+            .iter()
+            .flatten()
+            .copied()
+            .collect();
         r.sort_unstable();
         r.dedup();
         r
